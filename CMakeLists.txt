@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.20)
+project(facerelight VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FACERELIGHT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FACERELIGHT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FACERELIGHT_BUILD_EXAMPLES "Build the in-tree examples" ON)
+option(FACERELIGHT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FACERELIGHT_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+
+include(GNUInstallDirs)
+include(cmake/FacerelightDependencies.cmake)
+
+if(FACERELIGHT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Where the host looks for plugins and styles when it runs from the build tree (DESIGN §2).
+set(FACERELIGHT_BUILD_PLUGIN_DIR "${CMAKE_BINARY_DIR}/lib/facerelight/plugins")
+set(FACERELIGHT_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/facerelight/plugins")
+set(FACERELIGHT_INSTALL_DATA_DIR "${CMAKE_INSTALL_DATADIR}/facerelight")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+
+add_subdirectory(lib)
+add_subdirectory(plugins)
+
+install(DIRECTORY ocio/ DESTINATION ${FACERELIGHT_INSTALL_DATA_DIR}/ocio)
+install(DIRECTORY styles/ DESTINATION ${FACERELIGHT_INSTALL_DATA_DIR}/styles FILES_MATCHING PATTERN "*.json")
+
+if(FACERELIGHT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FACERELIGHT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(FACERELIGHT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(FACERELIGHT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

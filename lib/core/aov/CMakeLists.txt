@@ -1,0 +1,1 @@
+# facerelight::core — aov

@@ -1,0 +1,124 @@
+#include <facerelight/image.h>
+
+#include <facerelight/error.h>
+
+#include <algorithm>
+#include <array>
+
+namespace facerelight {
+
+Channel::Channel() : m_data(std::make_shared<std::vector<float>>()) {}
+
+Channel::Channel(std::string name, PixelType type, std::size_t count, float fill)
+    : m_name(std::move(name)),
+      m_type(type),
+      m_data(std::make_shared<std::vector<float>>(count, fill))
+{
+}
+
+std::size_t Channel::size() const
+{
+    return m_data->size();
+}
+
+const float* Channel::data() const
+{
+    return m_data->data();
+}
+
+float* Channel::mutable_data()
+{
+    if (m_data.use_count() > 1) m_data = std::make_shared<std::vector<float>>(*m_data);
+    return m_data->data();
+}
+
+Image::Image() = default;
+
+Image::Image(int width, int height, int x, int y)
+    : m_width(std::max(0, width)),
+      m_height(std::max(0, height)),
+      m_x(x),
+      m_y(y),
+      m_display{x, y, x + std::max(0, width) - 1, y + std::max(0, height) - 1}
+{
+}
+
+float* Image::add_channel(const std::string& name, PixelType type, float fill)
+{
+    Channel ch(name, type, pixel_count(), fill);
+    if (Channel* existing = find(name)) {
+        *existing = std::move(ch);
+        return existing->mutable_data();
+    }
+    m_channels.push_back(std::move(ch));
+    return m_channels.back().mutable_data();
+}
+
+void Image::add_channel(const std::string& name, const Channel& channel)
+{
+    if (channel.size() != pixel_count())
+        throw Error("channel " + channel.name() + " has " + std::to_string(channel.size()) +
+                    " pixels, the image " + std::to_string(pixel_count()));
+    Channel ch = channel;
+    ch.set_name(name);
+    if (Channel* existing = find(name)) {
+        *existing = std::move(ch);
+        return;
+    }
+    m_channels.push_back(std::move(ch));
+}
+
+void Image::remove_channel(std::string_view name)
+{
+    m_channels.erase(std::remove_if(m_channels.begin(), m_channels.end(),
+                                    [&](const Channel& c) { return c.name() == name; }),
+                     m_channels.end());
+}
+
+const Channel* Image::find(std::string_view name) const
+{
+    for (const auto& c : m_channels)
+        if (c.name() == name) return &c;
+    return nullptr;
+}
+
+Channel* Image::find(std::string_view name)
+{
+    return const_cast<Channel*>(static_cast<const Image*>(this)->find(name));
+}
+
+namespace {
+
+// Spellings of one channel component that readers accept (DESIGN §5).
+const std::vector<std::string_view>* component_aliases(std::string_view comp)
+{
+    static const std::array<std::vector<std::string_view>, 4> classes = {{
+        {"R", "r", "red", "Red", "RED", "X", "x"},
+        {"G", "g", "green", "Green", "GREEN", "Y", "y"},
+        {"B", "b", "blue", "Blue", "BLUE", "Z", "z"},
+        {"A", "a", "alpha", "Alpha", "ALPHA"},
+    }};
+    for (const auto& cls : classes)
+        for (auto s : cls)
+            if (s == comp) return &cls;
+    return nullptr;
+}
+
+}  // namespace
+
+const Channel* Image::find(std::string_view layer, std::string_view component) const
+{
+    const std::string prefix = layer.empty() ? std::string() : std::string(layer) + ".";
+    if (const Channel* c = find(prefix + std::string(component))) return c;
+    if (const auto* aliases = component_aliases(component))
+        for (auto alias : *aliases)
+            if (const Channel* c = find(prefix + std::string(alias))) return c;
+    return nullptr;
+}
+
+Channel* Image::find(std::string_view layer, std::string_view component)
+{
+    return const_cast<Channel*>(static_cast<const Image*>(this)->find(layer, component));
+}
+
+}  // namespace facerelight

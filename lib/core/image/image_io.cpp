@@ -1,0 +1,322 @@
+// File I/O through OpenImageIO (see image_io.h). OIIO converts samples to and from float; we
+// de-interleave into planar channels in bands of rows so the interleaved buffer stays small.
+#include <facerelight/image_io.h>
+
+#include <facerelight/error.h>
+#include <facerelight/parallel.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace facerelight {
+namespace {
+
+constexpr int kBandRows = 64;
+
+PixelType pixel_type_of(OIIO::TypeDesc t)
+{
+    switch (t.basetype) {
+        case OIIO::TypeDesc::HALF:
+            return PixelType::Half;
+        case OIIO::TypeDesc::UINT8:
+        case OIIO::TypeDesc::INT8:
+            return PixelType::UInt8;
+        case OIIO::TypeDesc::UINT16:
+        case OIIO::TypeDesc::INT16:
+            return PixelType::UInt16;
+        default:
+            return PixelType::Float;
+    }
+}
+
+OIIO::TypeDesc oiio_type_of(PixelType t)
+{
+    switch (t) {
+        case PixelType::Half:
+            return OIIO::TypeDesc::HALF;
+        case PixelType::UInt8:
+            return OIIO::TypeDesc::UINT8;
+        case PixelType::UInt16:
+            return OIIO::TypeDesc::UINT16;
+        default:
+            return OIIO::TypeDesc::FLOAT;
+    }
+}
+
+// Attributes that describe how OIIO decoded this particular file rather than the image.
+bool is_transient_attribute(const std::string& name)
+{
+    if (name.rfind("oiio:", 0) == 0) return name != "oiio:ColorSpace";
+    return name == "compression" || name == "openexr:chunkCount" || name == "planarconfig";
+}
+
+std::string last_oiio_error(const std::string& fallback)
+{
+    std::string e = OIIO::geterror();
+    if (e.empty()) e = fallback;
+    // One line only (DESIGN §6): keep the first line of OIIO's message.
+    if (auto nl = e.find('\n'); nl != std::string::npos) e.resize(nl);
+    return e;
+}
+
+void metadata_from_spec(const OIIO::ImageSpec& spec, Metadata& md)
+{
+    for (const auto& p : spec.extra_attribs) {
+        const std::string name = p.name().string();
+        if (is_transient_attribute(name)) continue;
+        Attribute a;
+        a.name = name;
+        a.type = p.type().c_str();
+        if (p.type().basetype == OIIO::TypeDesc::STRING) {
+            const auto* us = static_cast<const OIIO::ustring*>(p.data());
+            const std::size_t n = std::size_t(p.nvalues()) * p.type().numelements();
+            for (std::size_t i = 0; i < n; ++i) a.strings.push_back(us[i].string());
+        } else if (p.type().basetype == OIIO::TypeDesc::PTR ||
+                   p.type().basetype == OIIO::TypeDesc::UNKNOWN) {
+            continue;
+        } else {
+            const std::size_t n = p.type().size() * std::size_t(p.nvalues());
+            a.bytes.assign(static_cast<const unsigned char*>(p.data()),
+                           static_cast<const unsigned char*>(p.data()) + n);
+        }
+        md.set(std::move(a));
+    }
+}
+
+void metadata_to_spec(const Metadata& md, OIIO::ImageSpec& spec)
+{
+    for (const auto& a : md.attributes()) {
+        if (is_transient_attribute(a.name)) continue;
+        const OIIO::TypeDesc t(a.type);
+        if (t.basetype == OIIO::TypeDesc::STRING) {
+            if (a.strings.size() == 1) {
+                spec.attribute(a.name, a.strings[0]);
+            } else if (!a.strings.empty()) {
+                std::vector<OIIO::ustring> us;
+                for (const auto& s : a.strings) us.emplace_back(s);
+                spec.attribute(a.name, OIIO::TypeDesc(OIIO::TypeDesc::STRING, int(us.size())),
+                               us.data());
+            }
+        } else if (t.basetype != OIIO::TypeDesc::UNKNOWN && t.size() > 0 &&
+                   a.bytes.size() == t.size()) {
+            spec.attribute(a.name, t, a.bytes.data());
+        }
+    }
+}
+
+std::string temp_path_for(const fs::path& dest)
+{
+    static std::atomic<int> counter{0};
+    const fs::path dir = dest.has_parent_path() ? dest.parent_path() : fs::path(".");
+    return (dir / ("." + dest.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
+                   std::to_string(counter++) + dest.extension().string()))
+        .string();
+}
+
+bool same_file(const std::string& a, const std::string& b)
+{
+    std::error_code ec1, ec2;
+    const fs::path pa = fs::weakly_canonical(a, ec1), pb = fs::weakly_canonical(b, ec2);
+    if (ec1 || ec2) return a == b;
+    if (pa == pb) return true;
+    std::error_code ec;
+    return fs::exists(pa, ec) && fs::exists(pb, ec) && fs::equivalent(pa, pb, ec);
+}
+
+}  // namespace
+
+bool is_exr_path(const std::string& path)
+{
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == ".exr" || ext == ".sxr" || ext == ".mxr";
+}
+
+Image read_image(const std::string& path, const ReadOptions& options, ImageFileInfo* info)
+{
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw Error("cannot read " + path + ": no such file");
+    if (fs::is_directory(path, ec)) throw Error("cannot read " + path + ": is a folder");
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw Error("cannot read " + path + ": " + last_oiio_error("unknown format"));
+    const OIIO::ImageSpec spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+        throw Error("cannot read " + path + ": empty image");
+    if (spec.depth > 1) throw Error("cannot read " + path + ": volume images are not supported");
+    const std::int64_t npix = std::int64_t(spec.width) * std::int64_t(spec.height);
+    if (npix > options.max_pixels)
+        throw Error("cannot read " + path + ": " + std::to_string(spec.width) + "x" +
+                    std::to_string(spec.height) + " pixels is above the limit of " +
+                    std::to_string(options.max_pixels) + " pixels");
+    if (spec.nchannels > 1024) throw Error("cannot read " + path + ": too many channels");
+
+    Image img(spec.width, spec.height, spec.x, spec.y);
+    img.set_display_window({spec.full_x, spec.full_y, spec.full_x + spec.full_width - 1,
+                            spec.full_y + spec.full_height - 1});
+    std::vector<float*> planes;
+    for (int c = 0; c < spec.nchannels; ++c) {
+        std::string name = c < int(spec.channelnames.size()) ? spec.channelnames[c]
+                                                             : "channel" + std::to_string(c);
+        if (img.find(name)) name += "_" + std::to_string(c);
+        planes.push_back(img.add_channel(name, pixel_type_of(spec.channelformat(c))));
+    }
+    metadata_from_spec(spec, img.metadata());
+
+    const int nch = spec.nchannels;
+    std::vector<float> band(std::size_t(kBandRows) * spec.width * nch);
+    for (int y0 = 0; y0 < spec.height; y0 += kBandRows) {
+        const int y1 = std::min(spec.height, y0 + kBandRows);
+        if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, nch, OIIO::TypeFloat,
+                                band.data()))
+            throw Error("cannot read " + path + ": " + [&] {
+                std::string e = in->geterror();
+                if (auto nl = e.find('\n'); nl != std::string::npos) e.resize(nl);
+                return e.empty() ? std::string("truncated or corrupt pixel data") : e;
+            }());
+        const std::size_t rowpix = std::size_t(spec.width);
+        for (int c = 0; c < nch; ++c) {
+            float* dst = planes[std::size_t(c)] + std::size_t(y0) * rowpix;
+            const float* src = band.data() + c;
+            const std::size_t n = std::size_t(y1 - y0) * rowpix;
+            for (std::size_t i = 0; i < n; ++i) dst[i] = src[i * std::size_t(nch)];
+        }
+    }
+    in->close();
+
+    if (info) {
+        info->format = in->format_name();
+        info->type = pixel_type_of(spec.format);
+        info->is_float = spec.format.is_floating_point();
+        info->bits_per_sample =
+            spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size() * 8));
+        info->nchannels = nch;
+        info->data_window = img.data_window();
+        info->display_window = img.display_window();
+        info->pixel_aspect = spec.get_float_attribute("PixelAspectRatio", 1.0f);
+    }
+    img.set_source_path(path);
+    return img;
+}
+
+void write_image(const std::string& path, const Image& image, const WriteOptions& options)
+{
+    for (const auto& p : options.protected_paths)
+        if (same_file(p, path))
+            throw Error("refusing to write " + path + ": it is one of this command's inputs");
+    if (image.pixel_count() == 0 || image.channels().empty())
+        throw Error("cannot write " + path + ": the image is empty");
+    const fs::path dest(path);
+    std::error_code ec;
+    const fs::path dir = dest.has_parent_path() ? dest.parent_path() : fs::path(".");
+    if (!fs::is_directory(dir, ec))
+        throw Error("cannot write " + path + ": no folder " + dir.string());
+    if (fs::is_directory(dest, ec)) throw Error("cannot write " + path + ": is a folder");
+
+    auto out = OIIO::ImageOutput::create(path);
+    if (!out) throw Error("cannot write " + path + ": " + last_oiio_error("unknown file format"));
+    const bool exr = std::string(out->format_name()) == "openexr";
+
+    // Which channels go to the file.
+    std::vector<const Channel*> chans;
+    if (exr) {
+        for (const auto& c : image.channels()) chans.push_back(&c);
+    } else {
+        for (const char* comp : {"R", "G", "B"})
+            if (const Channel* c = image.find("", comp)) chans.push_back(c);
+        if (chans.empty()) chans.push_back(&image.channels().front());
+        if (chans.size() == 2) chans.resize(1);
+        if (out->supports("alpha"))
+            if (const Channel* a = image.find("", "A")) {
+                const float* p = a->data();
+                const bool opaque =
+                    std::all_of(p, p + a->size(), [](float v) { return v == 1.0f; });
+                if (!opaque) chans.push_back(a);
+            }
+    }
+    const int nch = int(chans.size());
+
+    OIIO::ImageSpec spec;
+    spec.width = image.width();
+    spec.height = image.height();
+    spec.nchannels = nch;
+    if (exr) {
+        const Box2i dw = image.data_window(), disp = image.display_window();
+        spec.x = dw.xmin;
+        spec.y = dw.ymin;
+        spec.full_x = disp.xmin;
+        spec.full_y = disp.ymin;
+        spec.full_width = disp.width();
+        spec.full_height = disp.height();
+        spec.format = OIIO::TypeDesc::HALF;
+        for (const Channel* c : chans) {
+            spec.channelnames.push_back(c->name());
+            spec.channelformats.push_back(
+                oiio_type_of(c->type() == PixelType::Float ? PixelType::Float : PixelType::Half));
+        }
+        metadata_to_spec(image.metadata(), spec);
+        spec.attribute("compression", options.compression.empty() ? "zip" : options.compression);
+    } else {
+        spec.full_width = spec.width;
+        spec.full_height = spec.height;
+        int bits = options.bits;
+        if (bits == 0) bits = 8;
+        spec.format = bits > 8 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8;
+        for (const Channel* c : chans) spec.channelnames.push_back(c->name());
+        if (nch == 4) spec.alpha_channel = 3;
+        for (const auto& a : image.metadata().attributes())
+            if (a.name == "ImageDescription" || a.name == "Artist" || a.name == "Copyright")
+                if (a.strings.size() == 1) spec.attribute(a.name, a.strings[0]);
+    }
+
+    const std::string tmp = temp_path_for(dest);
+    auto fail = [&](const std::string& why) {
+        out.reset();
+        std::error_code rm;
+        fs::remove(tmp, rm);
+        throw Error("cannot write " + path + ": " + why);
+    };
+    if (!out->open(tmp, spec)) {
+        std::string e = out->geterror();
+        if (auto nl = e.find('\n'); nl != std::string::npos) e.resize(nl);
+        fail(e.empty() ? "cannot create the file" : e);
+    }
+    std::vector<float> band(std::size_t(kBandRows) * image.width() * nch);
+    const std::size_t rowpix = std::size_t(image.width());
+    for (int y0 = 0; y0 < image.height(); y0 += kBandRows) {
+        const int y1 = std::min(image.height(), y0 + kBandRows);
+        const std::size_t n = std::size_t(y1 - y0) * rowpix;
+        for (int c = 0; c < nch; ++c) {
+            const float* src = chans[std::size_t(c)]->data() + std::size_t(y0) * rowpix;
+            float* dst = band.data() + c;
+            for (std::size_t i = 0; i < n; ++i) dst[i * std::size_t(nch)] = src[i];
+        }
+        if (!out->write_scanlines(spec.y + y0, spec.y + y1, 0, OIIO::TypeFloat, band.data())) {
+            std::string e = out->geterror();
+            if (auto nl = e.find('\n'); nl != std::string::npos) e.resize(nl);
+            fail(e.empty() ? "write failed" : e);
+        }
+    }
+    if (!out->close()) {
+        std::string e = out->geterror();
+        if (auto nl = e.find('\n'); nl != std::string::npos) e.resize(nl);
+        fail(e.empty() ? "write failed" : e);
+    }
+    out.reset();
+    fs::rename(tmp, dest, ec);
+    if (ec) {
+        std::error_code rm;
+        fs::remove(tmp, rm);
+        throw Error("cannot write " + path + ": " + ec.message());
+    }
+}
+
+}  // namespace facerelight

@@ -1,0 +1,2 @@
+# facerelight::core — util: the error type, version, the threading helper, data-file lookup.
+target_sources(facerelight_core PRIVATE error.cpp version.cpp parallel.cpp paths.cpp)

@@ -1,0 +1,1 @@
+# facerelight::decompose — landmarks

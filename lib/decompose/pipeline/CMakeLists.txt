@@ -1,0 +1,2 @@
+# facerelight::decompose — pipeline
+target_sources(facerelight_decompose PRIVATE placeholder.cpp)

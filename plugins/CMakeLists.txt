@@ -1,0 +1,1 @@
+# plugins: the host command and one folder per plugin

@@ -1,0 +1,37 @@
+# Unit tests mirror lib/ (core, decompose) and plugins/; the CLI tests run the built host.
+# Many tests share one process per library: each process that links OIIO pays ~0.4 s at start.
+find_package(GTest CONFIG REQUIRED)
+
+set(FACERELIGHT_TEST_DEFS
+  FACERELIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FACERELIGHT_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  FACERELIGHT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+
+add_library(facerelight_testcommon STATIC common/test_data.cpp)
+target_include_directories(facerelight_testcommon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(facerelight_testcommon PUBLIC facerelight_core GTest::gtest)
+target_compile_definitions(facerelight_testcommon PUBLIC ${FACERELIGHT_TEST_DEFS})
+
+add_executable(test_core)
+target_link_libraries(test_core PRIVATE facerelight_testcommon facerelight_core GTest::gtest_main
+  OpenImageIO::OpenImageIO PkgConfig::OCIO nlohmann_json::nlohmann_json)
+target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/lib/core)
+
+add_executable(test_decompose)
+target_link_libraries(test_decompose PRIVATE facerelight_testcommon facerelight_decompose
+  GTest::gtest_main OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+target_include_directories(test_decompose PRIVATE ${PROJECT_SOURCE_DIR}/lib/core
+  ${PROJECT_SOURCE_DIR}/lib/decompose)
+
+foreach(dir util image sh color aov lighting relight)
+  add_subdirectory(core/${dir})
+endforeach()
+foreach(dir landmarks model fit render albedo pipeline)
+  add_subdirectory(decompose/${dir})
+endforeach()
+add_subdirectory(plugins)
+add_subdirectory(cli)
+
+add_test(NAME core COMMAND test_core)
+add_test(NAME decompose COMMAND test_decompose)
+set_tests_properties(core decompose PROPERTIES ENVIRONMENT "OPENIMAGEIO_DEBUG=0")

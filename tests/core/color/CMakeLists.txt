@@ -1,0 +1,1 @@
+# tests of facerelight::core — color (sources are added to test_core)

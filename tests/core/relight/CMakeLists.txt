@@ -1,0 +1,1 @@
+# tests of facerelight::core — relight (sources are added to test_core)

@@ -1,0 +1,1 @@
+# tests of facerelight::core — sh (sources are added to test_core)

@@ -1,0 +1,68 @@
+#include <facerelight/parallel.h>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+
+using namespace facerelight;
+
+TEST(Parallel, CoversEveryItemOnce)
+{
+    for (int threads : {1, 2, 4}) {
+        set_thread_count(threads);
+        std::vector<int> hits(10007, 0);
+        parallel_for(0, 10007, 100, [&](std::int64_t b, std::int64_t e) {
+            for (auto i = b; i < e; ++i) hits[std::size_t(i)]++;
+        });
+        for (int h : hits) ASSERT_EQ(h, 1);
+    }
+    set_thread_count(0);
+}
+
+TEST(Parallel, ReductionIsBitIdenticalAcrossThreadCounts)
+{
+    std::vector<double> v(100000);
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = 1.0 / double(i + 1) * ((i % 3) ? 1 : -1e3);
+    auto sum_with = [&](int threads) {
+        set_thread_count(threads);
+        return parallel_reduce(
+            0, std::int64_t(v.size()), 777, 0.0,
+            [&](std::int64_t b, std::int64_t e) {
+                double s = 0;
+                for (auto i = b; i < e; ++i) s += v[std::size_t(i)];
+                return s;
+            },
+            [](double& acc, double part) { acc += part; });
+    };
+    const double s1 = sum_with(1), s2 = sum_with(2), s3 = sum_with(3);
+    EXPECT_EQ(s1, s2);
+    EXPECT_EQ(s1, s3);
+    set_thread_count(0);
+}
+
+TEST(Parallel, ExceptionReachesTheCaller)
+{
+    set_thread_count(2);
+    EXPECT_THROW(parallel_for(0, 100, 1,
+                              [](std::int64_t b, std::int64_t) {
+                                  if (b == 57) throw std::runtime_error("boom");
+                              }),
+                 std::runtime_error);
+    // The pool still works afterwards.
+    std::atomic<int> n{0};
+    parallel_for(0, 100, 1, [&](std::int64_t, std::int64_t) { n++; });
+    EXPECT_EQ(n.load(), 100);
+    set_thread_count(0);
+}
+
+TEST(Parallel, NestedCallsRunSerially)
+{
+    set_thread_count(2);
+    std::atomic<int> n{0};
+    parallel_for(0, 8, 1, [&](std::int64_t, std::int64_t) {
+        parallel_for(0, 10, 1, [&](std::int64_t, std::int64_t) { n++; });
+    });
+    EXPECT_EQ(n.load(), 80);
+    set_thread_count(0);
+}

@@ -1,0 +1,1 @@
+# tests of facerelight::decompose — albedo (sources are added to test_decompose)

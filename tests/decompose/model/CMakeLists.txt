@@ -1,0 +1,1 @@
+# tests of facerelight::decompose — model (sources are added to test_decompose)

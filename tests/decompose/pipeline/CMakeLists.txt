@@ -1,0 +1,2 @@
+# tests of facerelight::decompose — pipeline
+target_sources(test_decompose PRIVATE test_placeholder.cpp)

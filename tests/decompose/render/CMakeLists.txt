@@ -1,0 +1,1 @@
+# tests of facerelight::decompose — render (sources are added to test_decompose)
