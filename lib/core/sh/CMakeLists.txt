@@ -1,1 +1,2 @@
-# facerelight::core — sh
+# facerelight::core — sh: the SH basis of DESIGN §4, projections, rotations, conversions.
+target_sources(facerelight_core PRIVATE sh_basic.cpp)
