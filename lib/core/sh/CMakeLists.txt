@@ -1,2 +1,2 @@
 # facerelight::core — sh: the SH basis of DESIGN §4, projections, rotations, conversions.
-target_sources(facerelight_core PRIVATE sh_basic.cpp)
+target_sources(facerelight_core PRIVATE sh_basic.cpp sh_directional.cpp sh_shade.cpp)
