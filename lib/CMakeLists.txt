@@ -61,7 +61,7 @@ target_compile_definitions(facerelight_decompose PRIVATE
 
 configure_file(include/facerelight/version.h.in include/facerelight/version.h @ONLY)
 
-foreach(dir util image sh color aov lighting relight)
+foreach(dir util image plugin sh color aov lighting relight)
   add_subdirectory(core/${dir})
 endforeach()
 foreach(dir landmarks model fit render albedo pipeline)

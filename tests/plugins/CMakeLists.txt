@@ -1,1 +1,4 @@
-# tests of the plugins
+# tests of the plugins and the host (unit level; end-to-end CLI tests are in tests/cli)
+add_executable(test_host host/test_frames.cpp host/test_command_line.cpp)
+target_link_libraries(test_host PRIVATE facerelight_host_lib facerelight_testcommon GTest::gtest_main)
+add_test(NAME host COMMAND test_host)

@@ -1,0 +1,53 @@
+#include <facerelight/session.h>
+
+#include <cstdio>
+
+namespace facerelight {
+
+Session::Session() = default;
+Session::~Session() = default;
+
+void Session::warn(const std::string& message) const
+{
+    if (m_verbosity >= 1) std::fprintf(stderr, "facerelight: warning: %s\n", message.c_str());
+}
+
+void Session::info(const std::string& message) const
+{
+    if (m_verbosity >= 2) std::fprintf(stderr, "facerelight: %s\n", message.c_str());
+}
+
+void Session::set_color_config_path(std::string path)
+{
+    std::lock_guard<std::mutex> lock(m_color_mutex);
+    m_color_config_path = std::move(path);
+    m_color.reset();
+}
+
+void Session::set_setting(const std::string& key, const std::string& value)
+{
+    m_settings[key] = value;
+}
+
+std::string Session::setting(const std::string& key, const std::string& fallback) const
+{
+    auto it = m_settings.find(key);
+    return it == m_settings.end() ? fallback : it->second;
+}
+
+bool Session::has_setting(const std::string& key) const
+{
+    return m_settings.count(key) != 0;
+}
+
+void Session::record_pass(const std::string& name, double milliseconds)
+{
+    m_passes.push_back({name, milliseconds});
+}
+
+void Session::add_input_path(const std::string& path)
+{
+    m_input_paths.push_back(path);
+}
+
+}  // namespace facerelight

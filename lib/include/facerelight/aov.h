@@ -1,0 +1,88 @@
+// The AOV EXR of DESIGN §5: channel and attribute names, and checked access to a face's layers.
+//
+// One single-part, multi-layer scanline OpenEXR holds the photo (R,G,B premultiplied by A, in the
+// working scene-linear space) and, per face, the layers
+//
+//   albedo.R/G/B  half   diffuse albedo (not premultiplied), 0 outside the face
+//   shading.R/G/B half   B(n)·L per channel, 0 outside
+//   N.X/N.Y/N.Z   half   unit camera-space normal (DESIGN §4), 0 outside
+//   P.X/P.Y/P.Z   float  camera-space position in pixels: x, H − 1 − y, s·z
+//   Z             float  max(P.Z) + 1 − P.Z on the face, 1e30 outside
+//   mask.A        half   face coverage in [0, 1]
+//   confidence.Y  half   confidence of the decomposition in [0, 1]
+//
+// and the header attributes facerelight:aovVersion (int 1), :sh (float[27], 3×9 rows R,G,B),
+// :shBasis, :workingSpace, :camera (float[12]), :landmarks (float[136]), :pose (float[3]),
+// :fit (JSON), :shCondition, :version, plus the standard chromaticities.
+//
+// Several faces: face 1 (the largest) is unprefixed; face N ≥ 2 has layers "faceN.albedo.R", …
+// and attributes "facerelight:faceN:sh", ….
+#pragma once
+
+#include <facerelight/export.h>
+#include <facerelight/image.h>
+#include <facerelight/sh.h>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace facerelight::aov {
+
+inline constexpr int kVersion = 1;
+
+/// Layers of one face, as bit flags for require().
+enum Layer : unsigned {
+    kBeauty = 1u << 0,  // R, G, B
+    kAlbedo = 1u << 1,
+    kShading = 1u << 2,
+    kNormals = 1u << 3,
+    kPosition = 1u << 4,
+    kDepth = 1u << 5,
+    kMask = 1u << 6,
+    kConfidence = 1u << 7,
+    kAllLayers = 0xffu,
+};
+
+/// "" for face 1, "face2." for face 2, …
+FACERELIGHT_API std::string layer_prefix(int face);
+/// Full channel name of LAYER.COMP for a face: channel(2, "albedo", "R") = "face2.albedo.R";
+/// channel(1, "Z", "") = "Z".
+FACERELIGHT_API std::string channel(int face, const std::string& layer, const std::string& comp);
+/// Attribute name: attribute(1, "sh") = "facerelight:sh"; attribute(2, "sh") =
+/// "facerelight:face2:sh".
+FACERELIGHT_API std::string attribute(int face, const std::string& name);
+
+/// Number of faces in an AOV image (1 + the highest N with a faceN.N.X channel); 0 if the image
+/// has no face layers.
+FACERELIGHT_API int face_count(const Image& image);
+
+/// Read-only pointers to one face's planes (nullptr for layers not requested and absent).
+struct FaceLayers {
+    const float* rgb[3] = {nullptr, nullptr, nullptr};
+    const float* albedo[3] = {nullptr, nullptr, nullptr};
+    const float* shading[3] = {nullptr, nullptr, nullptr};
+    const float* normal[3] = {nullptr, nullptr, nullptr};
+    const float* position[3] = {nullptr, nullptr, nullptr};
+    const float* depth = nullptr;
+    const float* mask = nullptr;
+    const float* confidence = nullptr;
+};
+
+/// The face's layers; throws Error "FILE: missing layer N (N.X, N.Y, N.Z) of face 1" for the
+/// first required layer that is absent (channel spellings .r/.red/.x accepted).
+FACERELIGHT_API FaceLayers face_layers(const Image& image, int face, unsigned required);
+
+/// The face's SH (facerelight:sh or facerelight:faceN:sh); throws Error if absent, not 27
+/// floats, or not finite.
+FACERELIGHT_API ShLight get_sh(const Image& image, int face);
+FACERELIGHT_API void set_sh(Image& image, int face, const ShLight& light);
+
+/// facerelight:pose as (yaw, pitch, roll) degrees; nullopt if absent.
+FACERELIGHT_API std::optional<std::array<float, 3>> get_pose(const Image& image, int face);
+
+/// The display name of an image for messages: its source path, or "image".
+FACERELIGHT_API std::string display_name(const Image& image);
+
+}  // namespace facerelight::aov

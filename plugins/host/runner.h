@@ -1,0 +1,25 @@
+// Executing a parsed command line: once, or once per frame of a sequence.
+#pragma once
+
+#include "command_line.h"
+
+#include <facerelight/image.h>
+#include <facerelight/session.h>
+
+#include <memory>
+#include <vector>
+
+namespace facerelight::host {
+
+/// Reads the image of a Read step: pixel-aspect check, input colour conversion (DESIGN §6).
+std::shared_ptr<Image> read_input(Session& session, const Step& step, bool autocc);
+/// Writes `image` for a Write step: display transform for 8/16-bit files (once), atomic write.
+void write_output(Session& session, const Step& step, const Image& image);
+
+/// Runs the steps once on an empty stack. Throws Error on the first failure.
+void run_steps(Session& session, const std::vector<Step>& steps, const GlobalOptions& globals);
+
+/// Runs the whole command line (all frames when --frames is given). Returns the exit status.
+int run_command_line(Session& session, const CommandLine& cl);
+
+}  // namespace facerelight::host
