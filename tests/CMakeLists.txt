@@ -35,3 +35,8 @@ add_subdirectory(cli)
 add_test(NAME core COMMAND test_core)
 add_test(NAME decompose COMMAND test_decompose)
 set_tests_properties(core decompose PROPERTIES ENVIRONMENT "OPENIMAGEIO_DEBUG=0")
+
+# The installed package, seen from outside (run after `cmake --install`, as scripts/test.sh does).
+add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+  ${CMAKE_INSTALL_PREFIX} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-work)
+set_tests_properties(install PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,0 +1,14 @@
+// Umbrella header of facerelight::core (and, when linked, facerelight::decompose).
+#pragma once
+
+#include <facerelight/aov.h>
+#include <facerelight/error.h>
+#include <facerelight/image.h>
+#include <facerelight/image_io.h>
+#include <facerelight/mesh.h>
+#include <facerelight/parallel.h>
+#include <facerelight/paths.h>
+#include <facerelight/plugin.h>
+#include <facerelight/session.h>
+#include <facerelight/sh.h>
+#include <facerelight/version.h>
