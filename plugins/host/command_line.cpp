@@ -114,10 +114,11 @@ CommandLine parse_command_line(const std::vector<std::string>& argv,
         return argv[++i];
     };
 
-    if (!argv.empty() && argv[0].rfind("--farm", 0) == 0) {
-        std::string name;
-        split_command_token(argv[0], name, g.farm_options);
-        if (name != "farm") throw Error("unknown command " + argv[0]);
+    std::string first_name;
+    std::map<std::string, std::string> first_options;
+    if (!argv.empty()) split_command_token(argv[0], first_name, first_options);
+    if (!argv.empty() && argv[0].rfind("--", 0) == 0 && first_name == "farm") {
+        g.farm_options = first_options;
         const std::vector<OptionSpec> farm_opts = {
             {"chunk", "1", "frames per task", {}},
             {"partition", "", "Slurm partition", {}},

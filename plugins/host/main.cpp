@@ -1,6 +1,7 @@
 // The `facerelight` host command: an oiiotool-style stack machine whose commands come from
 // plugins (DESIGN §6). Every failure prints one line "facerelight: error: ..." and exits 1.
 #include "command_line.h"
+#include "farm.h"
 #include "help.h"
 #include "plugin_loader.h"
 #include "runner.h"
@@ -58,6 +59,7 @@ int main(int argc, char** argv)
             std::fputs(plugins_text(registry, plugins).c_str(), stdout);
             if (cl.steps.empty()) return 0;
         }
+        if (g.farm) return run_farm(cl);
         Session session;
         session.set_verbosity(g.verbosity);
         session.set_color_config_path(g.color_config);

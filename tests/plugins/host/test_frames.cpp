@@ -34,3 +34,15 @@ TEST(Frames, PatternsAsOiiotool)
     EXPECT_FALSE(has_frame_pattern("x.exr"));
     EXPECT_FALSE(has_frame_pattern("100%.exr"));
 }
+
+#include "farm.h"
+
+TEST(Farm, ChunksAreConsecutiveFramesOfTheList)
+{
+    const auto c = chunk_frames({1, 2, 3, 4, 5, 6, 7}, 3);
+    ASSERT_EQ(c.size(), 3u);
+    EXPECT_EQ(c[0], (std::vector<int>{1, 2, 3}));
+    EXPECT_EQ(c[2], (std::vector<int>{7}));
+    EXPECT_EQ(chunk_frames({5, 9}, 10).size(), 1u);
+    EXPECT_EQ(chunk_frames({1, 2}, 0).size(), 2u);  // chunk < 1 means 1
+}
