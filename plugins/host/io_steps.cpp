@@ -22,13 +22,14 @@ std::shared_ptr<Image> read_input(Session& session, const Step& step, bool autoc
     return img;
 }
 
-void write_output(Session& session, const Step& step, const Image& image)
+void write_output(Session& session, const Step& step, const Image& image,
+                  const std::vector<std::string>& protected_paths)
 {
     const std::string& path = step.args[0];
     WriteOptions wo;
     wo.compression = step.options.count("compression") ? step.options.at("compression") : "";
     wo.bits = step.options.count("bits") ? std::stoi(step.options.at("bits")) : 0;
-    wo.protected_paths = session.input_paths();
+    wo.protected_paths = protected_paths;
     write_image(path, image, wo);
     session.info("wrote " + path);
 }

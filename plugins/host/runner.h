@@ -13,8 +13,10 @@ namespace facerelight::host {
 
 /// Reads the image of a Read step: pixel-aspect check, input colour conversion (DESIGN §6).
 std::shared_ptr<Image> read_input(Session& session, const Step& step, bool autocc);
-/// Writes `image` for a Write step: display transform for 8/16-bit files (once), atomic write.
-void write_output(Session& session, const Step& step, const Image& image);
+/// Writes `image` for a Write step: display transform for 8/16-bit files (once), atomic write,
+/// refusing to write over any of `protected_paths`.
+void write_output(Session& session, const Step& step, const Image& image,
+                  const std::vector<std::string>& protected_paths);
 
 /// Runs the steps once on an empty stack. Throws Error on the first failure.
 void run_steps(Session& session, const std::vector<Step>& steps, const GlobalOptions& globals);

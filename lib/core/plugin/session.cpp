@@ -42,12 +42,26 @@ bool Session::has_setting(const std::string& key) const
 
 void Session::record_pass(const std::string& name, double milliseconds)
 {
+    std::lock_guard<std::mutex> lock(m_mutex);
     m_passes.push_back({name, milliseconds});
+}
+
+std::vector<PassRecord> Session::passes() const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_passes;
 }
 
 void Session::add_input_path(const std::string& path)
 {
+    std::lock_guard<std::mutex> lock(m_mutex);
     m_input_paths.push_back(path);
+}
+
+std::vector<std::string> Session::input_paths() const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_input_paths;
 }
 
 }  // namespace facerelight

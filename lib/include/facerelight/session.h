@@ -1,7 +1,8 @@
 // The state one `facerelight` run shares between its commands (and across the frames of a
 // sequence): verbosity, the colour configuration, global settings, the render passes executed
 // (for --explain), the input paths (never written over) and a cache for objects that are
-// expensive to load (face model, landmark predictor: loaded once per process).
+// expensive to load (face model, landmark predictor: loaded once per process). Frames of a
+// sequence may run concurrently (--parallel-frames): everything mutable here is thread-safe.
 #pragma once
 
 #include <facerelight/export.h>
@@ -50,19 +51,14 @@ public:
     std::string setting(const std::string& key, const std::string& fallback = {}) const;
     bool has_setting(const std::string& key) const;
 
-    /// Render passes executed so far (for --explain).
+    /// Render passes executed so far (for --explain). Thread-safe.
     void record_pass(const std::string& name, double milliseconds);
-    const std::vector<PassRecord>& passes() const { return m_passes; }
-    void clear_passes() { m_passes.clear(); }
+    std::vector<PassRecord> passes() const;
 
-    /// Files this command line reads; writing over them is refused.
+    /// Files read by commands (e.g. --relight-from OTHER.exr); writing over them is refused.
+    /// Thread-safe.
     void add_input_path(const std::string& path);
-    const std::vector<std::string>& input_paths() const { return m_input_paths; }
-    void clear_input_paths() { m_input_paths.clear(); }
-
-    /// The frame being processed in a sequence (--frames), or -1.
-    int frame() const { return m_frame; }
-    void set_frame(int frame) { m_frame = frame; }
+    std::vector<std::string> input_paths() const;
 
     /// A shared object cached under `key`, made by `make` on first use (thread-safe).
     template <class T>
@@ -83,9 +79,9 @@ private:
     mutable std::shared_ptr<const ColorConfig> m_color;
     mutable std::mutex m_color_mutex;
     std::map<std::string, std::string> m_settings;
+    mutable std::mutex m_mutex;  // passes and input paths
     std::vector<PassRecord> m_passes;
     std::vector<std::string> m_input_paths;
-    int m_frame = -1;
     std::mutex m_cache_mutex;
     std::map<std::string, std::shared_ptr<void>> m_cache;
 };
