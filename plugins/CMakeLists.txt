@@ -14,3 +14,4 @@ endfunction()
 
 add_subdirectory(host)
 add_subdirectory(info)
+add_subdirectory(color)

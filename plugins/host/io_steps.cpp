@@ -1,6 +1,7 @@
 // Reading inputs and writing outputs of the command line (DESIGN §3, §6).
 #include "runner.h"
 
+#include <facerelight/color.h>
 #include <facerelight/error.h>
 #include <facerelight/image_io.h>
 
@@ -10,15 +11,20 @@ namespace facerelight::host {
 
 std::shared_ptr<Image> read_input(Session& session, const Step& step, bool autocc)
 {
-    (void)autocc;
     const std::string& path = step.args[0];
     ImageFileInfo info;
     auto img = std::make_shared<Image>(read_image(path, {}, &info));
     if (std::fabs(info.pixel_aspect - 1.0f) > 1e-4f)
         throw Error(path + ": non-square pixels (pixelAspectRatio " +
                     std::to_string(info.pixel_aspect) + ") are not supported");
+    InputColorOptions co;
+    auto cs = step.options.find("colorspace");
+    if (cs != step.options.end()) co.color_space = cs->second;
+    co.auto_convert = autocc;
+    convert_input_to_working_space(*img, session.color(), info, co);
     session.info("read " + path + " (" + std::to_string(img->width()) + "x" +
-                 std::to_string(img->height()) + ", " + info.format + ")");
+                 std::to_string(img->height()) + ", " + info.format + ", " + img->color_space() +
+                 ")");
     return img;
 }
 
@@ -30,7 +36,14 @@ void write_output(Session& session, const Step& step, const Image& image,
     wo.compression = step.options.count("compression") ? step.options.at("compression") : "";
     wo.bits = step.options.count("bits") ? std::stoi(step.options.at("bits")) : 0;
     wo.protected_paths = protected_paths;
-    write_image(path, image, wo);
+    const bool exr = is_exr_path(path);
+    if (exr) {
+        write_image(path, image, wo);
+    } else {
+        Image out = image;  // channels are shared until the display transform writes them
+        prepare_for_output(out, session.color(), false);
+        write_image(path, out, wo);
+    }
     session.info("wrote " + path);
 }
 

@@ -277,22 +277,5 @@ std::string ColorConfig::default_view(const std::string& display) const
     return v.front();
 }
 
-namespace {
-std::mutex g_current_mutex;
-std::optional<ColorConfig> g_current;
-}  // namespace
-
-ColorConfig current_color_config()
-{
-    std::lock_guard<std::mutex> lock(g_current_mutex);
-    if (!g_current) g_current = ColorConfig::load();
-    return *g_current;
-}
-
-void set_current_color_config(const ColorConfig& config)
-{
-    std::lock_guard<std::mutex> lock(g_current_mutex);
-    g_current = config;
-}
 
 }  // namespace facerelight

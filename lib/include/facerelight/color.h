@@ -104,12 +104,6 @@ private:
     std::shared_ptr<const Impl> m_impl;
 };
 
-/// The process-wide config of commands that are not handed one: the last one given to
-/// set_current_color_config() (the host does so for --colorconfig), else ColorConfig::load()
-/// on first use. Thread-safe.
-FACERELIGHT_API ColorConfig current_color_config();
-FACERELIGHT_API void set_current_color_config(const ColorConfig& config);
-
 /// Converts R,G,B of `image` (top-level channels; A untouched) from colour space `from` to `to`
 /// and sets image.color_space() to `to` (canonical), as well as `oiio:ColorSpace` if present.
 /// Throws Error for unknown names or an image without R,G,B (or a single Y channel).

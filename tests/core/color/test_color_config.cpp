@@ -236,12 +236,3 @@ TEST(ColorConfig, BadExplicitFileIsAOneLineError)
     }
 }
 
-TEST(ColorConfig, CurrentConfigCanBeSet)
-{
-    const std::string path = write_text(test::scratch_dir() + "/tiny.ocio", kTinyConfig);
-    const ColorConfig before = current_color_config();
-    set_current_color_config(ColorConfig::from_file(path));
-    EXPECT_EQ(current_color_config().working_space(), "tiny linear");
-    set_current_color_config(before);
-    EXPECT_EQ(current_color_config().path(), before.path());
-}
