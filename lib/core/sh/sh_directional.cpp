@@ -3,6 +3,8 @@
 // The clamped cosine max(0, n·l) has the SH expansion Σ A_l Y_lm(l) Y_lm(n) with A_0 = π,
 // A_1 = 2π/3, A_2 = π/4 (Ramamoorthi & Hanrahan 2001). Our basis already contains A_1·Y_1m and
 // A_2·Y_2m, and band 0 lacks A_0, so the coefficients are [π·Y_00(l), Y_1m(l), Y_2m(l)].
+#include "sh/sh_real.h"
+
 #include <facerelight/sh.h>
 
 #include <cmath>
@@ -17,16 +19,9 @@ ShLight sh_directional(const Eigen::Vector3f& direction, const Eigen::Vector3f& 
     ShLight out;
     if (!(len > 0.0) || !std::isfinite(len)) return out;
     l /= len;
-    const double x = l.x(), y = l.y(), z = l.z();
-    // Real SH Y_lm(l), no Condon–Shortley phase, in the thesis order.
-    const double y00 = 0.5 * std::sqrt(1.0 / M_PI);
-    const double c1 = std::sqrt(3.0 / (4.0 * M_PI));
-    const double c2 = 0.5 * std::sqrt(15.0 / M_PI);
-    const double c20 = 0.25 * std::sqrt(5.0 / M_PI);
-    const double c22 = 0.25 * std::sqrt(15.0 / M_PI);
-    const double coeff[9] = {M_PI * y00,           c1 * z,     c1 * y,     c1 * x,
-                             c20 * (3 * z * z - 1), c2 * y * z, c2 * x * z, c2 * x * y,
-                             c22 * (x * x - y * y)};
+    double coeff[9];
+    sh_detail::real_sh9(l.x(), l.y(), l.z(), coeff);
+    coeff[0] *= sh_detail::kPi;
     for (int c = 0; c < 3; ++c)
         for (int k = 0; k < 9; ++k)
             out.at(c, k) = float(double(intensity) * double(rgb[c]) * coeff[k]);

@@ -113,23 +113,48 @@ FACERELIGHT_API ShLight sh_directional(const Eigen::Vector3f& direction,
                                        float intensity = 1.0f);
 
 /// Converts radiance SH coefficients L_lm (standard real SH Y_lm, no Condon–Shortley phase, in
-/// this file's (l, m) order k = 0..8, rows R,G,B) into this basis: [L_00, L_1m/π, L_2m/π]. A
-/// constant white environment (L = 1 everywhere) has L_00 = 2√π and gives shading 1 for every
-/// normal. This is the only place that conversion is written.
+/// this file's (l, m) order k = 0..8, rows R,G,B) into this basis: [L_00, L_1m/π, L_2m/π]. The
+/// shading of the result is the irradiance E(n) = Σ A_l L_lm Y_lm(n) divided by π. A constant
+/// white environment (L = 1 everywhere) has L_00 = 2√π and gives shading 1 for every normal.
+/// This is the only place that conversion is written.
 FACERELIGHT_API ShLight sh_from_radiance(const std::array<float, 27>& radiance);
+/// The inverse of sh_from_radiance: [c_0, π·c_1m, π·c_2m].
+FACERELIGHT_API std::array<float, 27> sh_to_radiance(const ShLight& light);
 
-/// Projects a lat-long environment map (OpenEXR's lat-long convention, ImfEnvmap.h; planar
-/// channels, width × height) onto radiance SH with solid-angle weights and returns it in this
-/// basis. `rotate_deg` turns the map about +y (right-handed: a light at +z moves towards +x).
+/// Projects a lat-long HDR environment map of scene-linear radiance onto radiance SH with each
+/// pixel's exact solid angle (double accumulation through parallel_reduce, so the result does not
+/// depend on the thread count) and returns it in this basis (sh_from_radiance).
+///
+/// Layout: three planar channels of width × height floats, row-major, row 0 at the top (the
+/// OpenEXR data window's min.y). Mapping — OpenEXR's lat-long convention (ImfEnvmap.h,
+/// LatLongMap::direction), read in our camera frame (+x image right, +y up, +z towards the
+/// viewer): pixel CENTRES span the whole range, so pixel (u, v) has
+///   latitude  θ = π/2 − π·v/(height−1)   (row 0 = +y, the last row = −y),
+///   longitude φ = π − 2π·u/(width−1)     (column 0 and the last column = −z),
+///   direction (sin φ·cos θ, sin θ, cos φ·cos θ).
+/// So the centre column (u = (width−1)/2) is +z, the light behind the camera that falls on a face
+/// from the front; the column at a quarter of the width, u = (width−1)/4, is +x (image right);
+/// three quarters, −x. Width should be 2·height (OpenEXR); any size ≥ 2×2 is accepted.
+/// Solid angle of pixel (u, v): Δφ_u·(sin θ_hi − sin θ_lo), the integral of cos θ dθ dφ over the
+/// cell of ±half a step around its centre, clipped at the poles; Δφ_u = 2π/(width−1), halved in
+/// the first and last columns, which share the ±π meridian. The weights sum to 4π.
+///
+/// `rotate_deg` turns the map about +y, right-handed: a light at +z moves towards +x for +90°
+/// (longitude φ becomes φ + rotate_deg). Throws Error on null channels, a map smaller than 2×2,
+/// or a non-finite pixel value.
 FACERELIGHT_API ShLight sh_project_latlong(const float* r, const float* g, const float* b,
                                            int width, int height, float rotate_deg = 0.0f);
 
-/// The lighting after rotating the light field by R (a light from direction d comes from R·d).
+/// The lighting after rotating the light field by R (a light from direction d comes from R·d),
+/// exact for every band (band 1 rotates as a vector, band 2 by the 5×5 matrix that R induces on
+/// the quadratic harmonics). R must be orthonormal to 1e-4 (it is snapped to the nearest
+/// orthonormal matrix; an improper one, a reflection, works too); otherwise throws Error.
 FACERELIGHT_API ShLight sh_rotate(const ShLight& light, const Eigen::Matrix3f& rotation);
 /// Rotation about the camera's view axis +z, counter-clockwise as the viewer sees it
-/// (a light at the image right moves to the top for +90°).
+/// (a light at the image right moves to the top for +90°). DESIGN §7 `:rotate=`.
 FACERELIGHT_API ShLight sh_rotate_view_axis(const ShLight& light, float degrees);
-/// Rotation about +y (up), right-handed: a light at +z moves towards +x for +90°.
+/// Rotation about +y (up), right-handed: a light at +z moves towards +x for +90° (the same
+/// turn as sh_project_latlong's rotate_deg).
 FACERELIGHT_API ShLight sh_rotate_up_axis(const ShLight& light, float degrees);
 
 /// Mixes the rows: L' = M · L (M a 3×3 linear colour-space matrix, e.g. Rec.709 → ACEScg).
