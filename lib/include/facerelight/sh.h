@@ -20,6 +20,9 @@
 // c; a Lambertian surface of albedo ρ shows ρ·s. With coefficients from a radiance SH L_lm the
 // shading is irradiance / π: L = [L_00, L_1m / π, L_2m / π] (sh_from_radiance).
 //
+// Conversions to and from other conventions (DPR, Deep3DFaceRecon, order 1, the thesis's Table 1)
+// are in sh_convert.h.
+//
 // Storage: 27 floats, a 3×9 matrix with rows R, G, B, row-major R0..R8, G0..G8, B0..B8 (the
 // layout of the thesis's Table 1). Rows are in the working space's primaries; converting between
 // linear spaces multiplies the 3×9 matrix on the left by the 3×3 primaries matrix.
