@@ -11,4 +11,5 @@
 #include <facerelight/plugin.h>
 #include <facerelight/session.h>
 #include <facerelight/sh.h>
+#include <facerelight/sh_convert.h>
 #include <facerelight/version.h>
