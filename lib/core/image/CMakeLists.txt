@@ -1,2 +1,2 @@
 # facerelight::core — image: the Image type and file I/O through OpenImageIO.
-target_sources(facerelight_core PRIVATE image.cpp metadata.cpp image_io.cpp)
+target_sources(facerelight_core PRIVATE image.cpp metadata.cpp image_io.cpp pixel_buffer.cpp)

@@ -7,29 +7,32 @@
 
 namespace facerelight {
 
-Channel::Channel() : m_data(std::make_shared<std::vector<float>>()) {}
+Channel::Channel() = default;
 
 Channel::Channel(std::string name, PixelType type, std::size_t count, float fill)
-    : m_name(std::move(name)),
-      m_type(type),
-      m_data(std::make_shared<std::vector<float>>(count, fill))
+    : m_name(std::move(name)), m_type(type), m_size(count), m_data(allocate_pixels(count))
 {
+    std::fill(m_data.get(), m_data.get() + count, fill);
 }
 
 std::size_t Channel::size() const
 {
-    return m_data->size();
+    return m_size;
 }
 
 const float* Channel::data() const
 {
-    return m_data->data();
+    return m_data.get();
 }
 
 float* Channel::mutable_data()
 {
-    if (m_data.use_count() > 1) m_data = std::make_shared<std::vector<float>>(*m_data);
-    return m_data->data();
+    if (m_data && m_data.use_count() > 1) {
+        std::shared_ptr<float> copy = allocate_pixels(m_size);
+        std::copy(m_data.get(), m_data.get() + m_size, copy.get());
+        m_data = std::move(copy);
+    }
+    return m_data.get();
 }
 
 Image::Image() = default;

@@ -42,6 +42,11 @@ struct Box2i {
     bool operator!=(const Box2i& o) const { return !(*this == o); }
 };
 
+/// Allocates `count` floats for pixel data (uninitialised). Buffers of a few MB and more are
+/// mapped with transparent huge pages: on these VMs touching fresh memory costs ~4 ms per MB with
+/// 4 KiB pages and a tenth of that with 2 MiB pages, which dominates a 9 MP decomposition.
+FACERELIGHT_API std::shared_ptr<float> allocate_pixels(std::size_t count);
+
 /// One named channel: width × height floats, row-major.
 class FACERELIGHT_API Channel {
 public:
@@ -61,7 +66,8 @@ public:
 private:
     std::string m_name;
     PixelType m_type = PixelType::Half;
-    std::shared_ptr<std::vector<float>> m_data;
+    std::size_t m_size = 0;
+    std::shared_ptr<float> m_data;  // see pixel_buffer.cpp: large buffers use huge pages
 };
 
 /// One header attribute, with its type as an OIIO TypeDesc string ("int", "float", "float[27]",
