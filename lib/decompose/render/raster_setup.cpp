@@ -13,18 +13,6 @@
 namespace facerelight::render {
 namespace {
 
-std::int64_t floor_div(std::int64_t a, std::int64_t b)
-{
-    std::int64_t q = a / b;
-    if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
-    return q;
-}
-
-std::int64_t ceil_div(std::int64_t a, std::int64_t b)
-{
-    return -floor_div(-a, b);
-}
-
 void validate(const Mesh& mesh, const Camera& camera, const RasterOptions& options)
 {
     if (options.width < 1 || options.height < 1 || options.width > kMaxImageSize ||

@@ -32,6 +32,17 @@ inline constexpr int kMaxImageSize = 1 << 20;
 /// Largest sub-samples per axis (n × n ≤ 64 bits of coverage mask).
 inline constexpr int kMaxCoverageSamples = 8;
 
+/// ⌊a / b⌋ and ⌈a / b⌉ for b > 0 (C++ division truncates towards zero).
+inline std::int64_t floor_div(std::int64_t a, std::int64_t b)
+{
+    const std::int64_t q = a / b;
+    return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+inline std::int64_t ceil_div(std::int64_t a, std::int64_t b)
+{
+    return -floor_div(-a, b);
+}
+
 /// The n × n sub-sample grid of a pixel and the order in which they stand in for the centre.
 struct SamplePattern {
     int n = 1;

@@ -25,6 +25,8 @@
 namespace facerelight {
 namespace {
 
+using render::ceil_div;
+using render::floor_div;
 using render::kSubpixelOne;
 using render::RasterSetup;
 using render::RasterTriangle;
@@ -53,13 +55,6 @@ struct BandBuffer {
         height.assign(n, 0.0);
     }
 };
-
-std::int64_t floor_div(std::int64_t a, std::int64_t b)
-{
-    std::int64_t q = a / b;
-    if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
-    return q;
-}
 
 /// Draws triangle `index` (mesh order) into the rows of `buf`.
 void draw_triangle(BandBuffer& buf, const RasterTriangle& t, std::int32_t index,
@@ -95,7 +90,7 @@ void draw_triangle(BandBuffer& buf, const RasterTriangle& t, std::int32_t index,
             w0[k] = t.edge(k, std::int64_t(t.px0) * kSubpixelOne, py) - t.bias[k];
             const std::int64_t v = w0[k] + hi[k];
             if (step[k] > 0)
-                xa = std::max(xa, t.px0 + floor_div(-v + step[k] - 1, step[k]));
+                xa = std::max(xa, t.px0 + ceil_div(-v, step[k]));
             else if (step[k] < 0)
                 xb = std::min(xb, t.px0 + floor_div(v, -step[k]));
             else if (v < 0)
@@ -221,7 +216,7 @@ BandStats resolve_band(RasterResult& dst, const BandBuffer& buf, const RasterSet
             }
             h *= t.inv_area2;
             const float len2 = n.squaredNorm();
-            n = len2 > 1e-12f && std::isfinite(len2) ? Eigen::Vector3f(n / std::sqrt(len2))
+            n = len2 > 1e-12f && std::isfinite(len2) ? Eigen::Vector3f(n * (1.0f / std::sqrt(len2)))
                                                      : t.face_normal;
             if (t.front && n.z() < min_normal_z) {
                 // Turn towards the viewer keeping the azimuth (N.Z = min_normal_z).

@@ -36,8 +36,15 @@
 // them by s, DESIGN §4), normals are computed in model space (mm on every axis) and then rotated
 // into camera space.
 //
-// Threads: parallel_for over bands of 16 image rows; each band rasterises the triangles binned to
-// it in index order, so the output is bit-identical whatever thread_count() is.
+// Normals facing away: near a grazing silhouette the interpolated vertex normal of a front-facing
+// triangle can tilt past 90° (vertex normals behind the limb blend in); it is turned towards the
+// viewer until N.Z = RasterOptions::min_normal_z, so front-facing surface always has N.Z > 0.
+//
+// Threads and cost: parallel_for over bands of 16 image rows; each band rasterises the triangles
+// binned to it in index order, so the output is bit-identical whatever thread_count() is. Work is
+// proportional to the pixels the triangles reach plus one write of the outside values over the
+// rest of the frame. Scratch memory is kept per thread between calls and a result reused at the
+// same size is not reallocated, so repeated calls touch no fresh memory.
 #pragma once
 
 #include <facerelight/export.h>

@@ -159,6 +159,25 @@ TEST(RasterizeSphere, CoverageIsTheDiscWithAnAntiAliasedEdge)
     EXPECT_EQ(r.bbox.ymax, int(std::ceil(kTy + kScale + 0.375f)) - 1);
 }
 
+TEST(RasterizeSphere, EverySampleCountGivesTheDiscArea)
+{
+    const double disc = M_PI * kScale * kScale;
+    for (int n : {1, 2, 3, 8}) {
+        RasterOptions o = sphere_options();
+        o.coverage_samples = n;
+        const RasterResult r = rasterize(sphere(), sphere_camera(), o);
+        double total = 0.0;
+        int fractional = 0;
+        for (float m : r.mask) {
+            total += m;
+            fractional += m > 0.0f && m < 1.0f;
+        }
+        EXPECT_NEAR(total, disc, 0.005 * disc) << n;
+        if (n == 1) EXPECT_EQ(fractional, 0);
+        if (n == 8) EXPECT_GT(fractional, 600);
+    }
+}
+
 TEST(RasterizeSphere, BackFacesLoseTheDepthTestWithoutCulling)
 {
     RasterOptions o = sphere_options();
@@ -235,4 +254,8 @@ TEST(RasterizeSphere, RegionOfInterestClipsWithoutChangingTheInside)
             }
         }
     EXPECT_EQ(boxed.bbox.xmax, int(kTx));
+    // A region outside the frame leaves everything outside.
+    o.roi = {kW + 10, 0, kW + 100, kH - 1};
+    rasterize(boxed, sphere(), sphere_camera(), o);
+    test::expect_all_outside(boxed);
 }
