@@ -14,6 +14,7 @@
 #include <facerelight/parallel.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -103,9 +104,11 @@ std::vector<Variant> ablation()
     d = {};
     d.highlight_sigma = 0.0f;
     v.push_back({"default without highlight clamp", d});
-    d = {};
-    d.stride = 4;
-    v.push_back({"default, stride 4", d});
+    for (int stride : {1, 2, 4, 6}) {
+        d = {};
+        d.stride = stride;
+        v.push_back({"default, stride " + std::to_string(stride), d});
+    }
     d = {};
     d.order = 1;
     v.push_back({"default, SH order 1", d});
@@ -177,10 +180,22 @@ int main(int argc, char** argv)
                 s.name.c_str(), s.mask_pixels, yale::identity_error(s), et.sh9, et.exact, et1.sh9,
                 yale::ratio_error(s, t.shading[0].data()), eps.sh9, eps.exact, ed.sh9, ed.exact,
                 t.ms, d.ms);
+            // Why the naive ratio is erratic: the pixels where Algorithm 1's shading nears 0.
+            double mean_s = 0, min_s = 1e30;
+            std::size_t near_zero = 0;
+            for (std::size_t i = 0; i < s.count(); ++i)
+                if (s.mask[i] > 0.5f) {
+                    mean_s += t.shading[0][i];
+                    min_s = std::min(min_s, double(std::abs(t.shading[0][i])));
+                }
+            mean_s /= double(s.mask_pixels);
+            for (std::size_t i = 0; i < s.count(); ++i)
+                if (s.mask[i] > 0.5f && t.shading[0][i] < 0.05 * mean_s) ++near_zero;
             char line[512];
-            std::snprintf(line, sizeof line, "| %s | %.3g | %.3g | %d | %zu | %s | %s |",
-                          s.name.c_str(), t.result.worst_condition, d.result.worst_condition,
-                          d.result.stride, d.result.solve_pixels,
+            std::snprintf(line, sizeof line,
+                          "| %s | %.3g | %.3g | %zu | %.2g | %d | %zu | %s | %s |", s.name.c_str(),
+                          t.result.worst_condition, d.result.worst_condition, near_zero,
+                          min_s / mean_s, d.result.stride, d.result.solve_pixels,
                           t.result.warning.empty() ? "—" : t.result.warning.c_str(),
                           d.result.warning.empty() ? "—" : d.result.warning.c_str());
             diagnostics.push_back(line);
@@ -233,8 +248,9 @@ int main(int argc, char** argv)
 
         std::printf("\n## Conditioning (worst channel of BᵀWB of the final solve)\n\n");
         std::printf(
-            "| subject | Alg.1 condition | default condition | default stride | default "
-            "solve px | Alg.1 warning | default warning |\n|---|---|---|---|---|---|---|\n");
+            "| subject | Alg.1 condition | default condition | Alg.1 px with s < 0.05·mean | Alg.1 "
+            "min abs(s) / mean | default stride | default solve px | Alg.1 warning | default "
+            "warning |\n|---|---|---|---|---|---|---|---|---|\n");
         for (const std::string& l : diagnostics) std::printf("%s\n", l.c_str());
         std::printf(
             "\n## Stages of the default (ms, last run)\n\n| subject | prepare | grid + median "

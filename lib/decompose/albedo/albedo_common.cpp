@@ -97,38 +97,59 @@ double median_of(std::vector<double> v)
     return 0.5 * (lo + hi);
 }
 
-LogStats log_albedo_stats(const Prepared& p, int c, const ShLight& light, double eps,
-                          double sigma_floor)
+std::array<LogStats, 3> log_albedo_stats(const Prepared& p, const ShLight& light,
+                                         const std::array<double, 3>& eps, double sigma_floor)
 {
-    std::vector<double> logs;
-    logs.reserve(p.face_pixels);
-    const float* I = p.rgb[c];
-    const float* row = light.row(c);
-    for (std::size_t i = 0; i < p.count; ++i) {
-        if (!solve_eligible(p, i, c)) continue;
-        double b[9];
-        p.basis(i, b);
-        double s = 0.0;
-        for (int k = 0; k < 9; ++k) s += b[k] * row[k];
-        if (!(s > eps) || !(I[i] > 0.0f)) continue;
-        logs.push_back(std::log(double(I[i]) / s));
+    const std::size_t step =
+        std::max<std::size_t>(1, (p.face_pixels + kStatsSamples - 1) / kStatsSamples);
+    // Face pixels in index order, every step-th: the sample does not depend on the thread count.
+    std::vector<std::size_t> sample;
+    sample.reserve(p.face_pixels / step + 1);
+    std::size_t seen = 0;
+    for (std::size_t i = 0; i < p.count; ++i)
+        if (p.flags[i] & kFace) {
+            if (seen % step == 0) sample.push_back(i);
+            ++seen;
+        }
+    std::array<LogStats, 3> out;
+    std::vector<double> logs(sample.size());
+    for (int c = 0; c < 3; ++c) {
+        const float* I = p.rgb[c];
+        const float* row = light.row(c);
+        parallel_for(0, std::int64_t(sample.size()), kGrain, [&](std::int64_t b, std::int64_t e) {
+            for (std::int64_t k = b; k < e; ++k) {
+                const std::size_t i = sample[std::size_t(k)];
+                double v = std::nan("");
+                if (solve_eligible(p, i, c) && I[i] > 0.0f) {
+                    double basis[9];
+                    p.basis(i, basis);
+                    double s = 0.0;
+                    for (int t = 0; t < 9; ++t) s += basis[t] * row[t];
+                    if (s > eps[std::size_t(c)]) v = std::log(double(I[i]) / s);
+                }
+                logs[std::size_t(k)] = v;
+            }
+        });
+        std::vector<double> finite;
+        finite.reserve(logs.size());
+        for (double v : logs)
+            if (!std::isnan(v)) finite.push_back(v);
+        LogStats& st = out[std::size_t(c)];
+        st.sigma = sigma_floor;
+        if (finite.empty()) continue;
+        st.median = median_of(finite);
+        for (double& v : finite) v = std::abs(v - st.median);
+        st.sigma = std::max(1.4826 * median_of(std::move(finite)), sigma_floor);
     }
-    LogStats st;
-    st.sigma = sigma_floor;
-    if (logs.empty()) return st;
-    st.median = median_of(logs);
-    for (double& v : logs) v = std::abs(v - st.median);
-    st.sigma = std::max(1.4826 * median_of(std::move(logs)), sigma_floor);
-    return st;
+    return out;
 }
 
-double mean_shading(const Prepared& p, int c, const ShLight& light)
+std::array<double, 3> mean_shading(const Prepared& p, const ShLight& light)
 {
     struct Acc {
-        double sum = 0.0;
+        std::array<double, 3> sum{};
         std::int64_t n = 0;
     };
-    const float* row = light.row(c);
     const Acc a = parallel_reduce(
         0, std::int64_t(p.count), kGrain, Acc{},
         [&](std::int64_t b, std::int64_t e) {
@@ -138,18 +159,24 @@ double mean_shading(const Prepared& p, int c, const ShLight& light)
                 if (!(p.flags[i] & kFace)) continue;
                 double basis[9];
                 p.basis(i, basis);
-                double s = 0.0;
-                for (int t = 0; t < 9; ++t) s += basis[t] * row[t];
-                k.sum += s;
+                for (int c = 0; c < 3; ++c) {
+                    const float* row = light.row(c);
+                    double s = 0.0;
+                    for (int t = 0; t < 9; ++t) s += basis[t] * row[t];
+                    k.sum[std::size_t(c)] += s;
+                }
                 ++k.n;
             }
             return k;
         },
         [](Acc& acc, const Acc& part) {
-            acc.sum += part.sum;
+            for (std::size_t c = 0; c < 3; ++c) acc.sum[c] += part.sum[c];
             acc.n += part.n;
         });
-    return a.n > 0 ? a.sum / double(a.n) : 0.0;
+    std::array<double, 3> out{};
+    if (a.n > 0)
+        for (std::size_t c = 0; c < 3; ++c) out[c] = a.sum[c] / double(a.n);
+    return out;
 }
 
 void write_shading(const std::array<float*, 3>& shading, const Prepared& p, const ShLight& light)

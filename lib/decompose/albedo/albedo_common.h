@@ -48,16 +48,18 @@ inline bool solve_eligible(const Prepared& p, std::size_t i, int c)
 }
 
 /// Median and robust scale σ = 1.4826·MAD of log(I_c / s_c) over solve-eligible face pixels with
-/// s_c > eps and I_c > 0 (σ floored at sigma_floor). {0, sigma_floor} when there are none.
+/// s_c > eps[c] and I_c > 0 (σ floored at sigma_floor); {0, sigma_floor} when there are none.
+/// Large faces are sampled: every m-th face pixel in index order, at most kStatsSamples.
 struct LogStats {
     double median = 0.0;
     double sigma = 0.0;
 };
-LogStats log_albedo_stats(const Prepared& p, int c, const ShLight& light, double eps,
-                          double sigma_floor);
+inline constexpr std::size_t kStatsSamples = 65536;
+std::array<LogStats, 3> log_albedo_stats(const Prepared& p, const ShLight& light,
+                                         const std::array<double, 3>& eps, double sigma_floor);
 
-/// Mean of s_c = B·L_c over face pixels (0 if none).
-double mean_shading(const Prepared& p, int c, const ShLight& light);
+/// Mean of s_c = B·L_c over face pixels, per channel (0 if none).
+std::array<double, 3> mean_shading(const Prepared& p, const ShLight& light);
 
 /// Median of a vector (average of the two middle values for even sizes); 0 when empty.
 double median_of(std::vector<double> values);

@@ -26,13 +26,10 @@ void write_confidence(float* confidence, const Prepared& p, const ShLight& light
 {
     if (!confidence) return;
     constexpr double kSigmaFloor = 0.1;
-    std::array<double, 3> s_ref{};
-    std::array<LogStats, 3> stats{};
-    for (int c = 0; c < 3; ++c) {
-        s_ref[std::size_t(c)] = mean_shading(p, c, light);
-        const double eps = 0.05 * std::abs(s_ref[std::size_t(c)]);
-        stats[std::size_t(c)] = log_albedo_stats(p, c, light, eps, kSigmaFloor);
-    }
+    const std::array<double, 3> s_ref = mean_shading(p, light);
+    std::array<double, 3> eps{};
+    for (std::size_t c = 0; c < 3; ++c) eps[c] = 0.05 * std::abs(s_ref[c]);
+    const std::array<LogStats, 3> stats = log_albedo_stats(p, light, eps, kSigmaFloor);
     const double black = options.black_level;
     const double graze = options.grazing_nz;
     const double tukey = std::max(double(options.tukey_c), 1e-6);

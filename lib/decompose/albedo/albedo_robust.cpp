@@ -193,18 +193,19 @@ void run_robust(const std::array<float*, 3>& albedo, const Prepared& p,
         for (int t = 0; t < 9; ++t) out.light.at(c, t) = float(ls.coefficients(t));
     }
     // Scale convention: mean shading over the face is 1 in each channel.
-    for (int c = 0; c < 3; ++c) {
-        const double m = mean_shading(p, c, out.light);
-        if (m > 1e-12)
-            for (int t = 0; t < 9; ++t) out.light.at(c, t) = float(out.light.at(c, t) / m);
-    }
+    const std::array<double, 3> mean = mean_shading(p, out.light);
+    for (int c = 0; c < 3; ++c)
+        if (mean[std::size_t(c)] > 1e-12)
+            for (int t = 0; t < 9; ++t)
+                out.light.at(c, t) = float(out.light.at(c, t) / mean[std::size_t(c)]);
     out.lighting_ms = timer.lap();
 
     // ρ = I / s, clamped to [0, exp(median + k·σ)]; where s ≈ 0, the face's median albedo.
+    const double eps = 1e-3;
+    const std::array<LogStats, 3> stats = log_albedo_stats(p, out.light, {eps, eps, eps}, 0.1);
     for (int c = 0; c < 3; ++c) {
-        const double eps = 1e-3;
-        const LogStats st = log_albedo_stats(p, c, out.light, eps, 0.1);
-        const bool any_light = mean_shading(p, c, out.light) > 1e-12;
+        const LogStats& st = stats[std::size_t(c)];
+        const bool any_light = mean[std::size_t(c)] > 1e-12;
         const double typical = any_light ? std::exp(st.median) : 0.0;
         const double upper = options.highlight_sigma > 0.0f
                                  ? std::exp(st.median + double(options.highlight_sigma) * st.sigma)

@@ -115,8 +115,12 @@ void run_thesis(const std::array<float*, 3>& albedo, const Prepared& p,
                 acc.n += part.n;
             });
         const float rho0 = sum.n > 0 ? float(sum.s / double(sum.n)) : 0.0f;
-        for (std::size_t i = 0; i < p.count; ++i)
-            st.rho[i] = ((p.flags[i] & kOutput) && !(p.flags[i] & kBadInput)) ? rho0 : 0.0f;
+        parallel_for(0, std::int64_t(p.count), kGrain, [&](std::int64_t b, std::int64_t e) {
+            for (std::int64_t ii = b; ii < e; ++ii) {
+                const auto i = std::size_t(ii);
+                st.rho[i] = ((p.flags[i] & kOutput) && !(p.flags[i] & kBadInput)) ? rho0 : 0.0f;
+            }
+        });
 
         float row[9] = {};
         auto solve = [&](bool final_solve) {

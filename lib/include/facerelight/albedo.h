@@ -30,16 +30,23 @@
 //      4. iteratively reweighted (`robust_iterations`, Tukey biweight with c = `tukey_c` times the
 //         MAD scale of log(I / s)): hair, cast shadows, highlights leave the solve;
 //      5. ρ = I / s, clamped to [0, exp(median + `highlight_sigma`·σ)] of the face's log albedo
-//         (specular highlights do not become albedo).
+//         (specular highlights do not become albedo); where s ≤ 1e-3 (attached shadow), the
+//         face's median albedo.
 //    Scale: L_c is normalised so that the mean shading over the face is 1 in each channel (so the
-//    albedo is close to the image intensity, as in the thesis's initialisation).
+//    albedo is close to the image intensity, as in the thesis's initialisation); the light's
+//    colour therefore goes into the albedo, as it must with one image.
+//    Extended Yale B, PS normals, mean si-RMSE of 28 relit targets over 4 subjects: thesis 0.0844,
+//    default 0.0716 (each subject improves; the bench prints the ablation of every step).
 //
 // Conditioning: the normal matrix BᵀWB of every lighting solve is accumulated in double through
 // parallel_reduce (bit-identical for any thread count; never a dense pixels×9 QR). Its condition
-// number (eigenvalue ratio) is recorded per channel. When it exceeds `max_condition`, or fewer
-// than `min_solve_pixels` pixels are usable, the solve falls back (with a warning) to order 1,
-// then order 0 (`Fallback::LowerOrder`), or to a Tikhonov ridge that brings the condition number
-// down to max_condition (`Fallback::Tikhonov`). No output is ever NaN or Inf.
+// number (eigenvalue ratio) is recorded per channel. When it exceeds `max_condition`, the solve
+// falls back (with a warning) to order 1, then order 0 (`Fallback::LowerOrder`), or adds the
+// Tikhonov ridge that brings the condition number down to max_condition (`Fallback::Tikhonov`).
+// With fewer than `min_solve_pixels` usable pixels, order 2 is not attempted (order 1 needs a
+// quarter of them, order 0 one). The Robust method, when nearly every pixel is excluded
+// (saturated, black), solves on all face pixels instead, with a warning. Non-finite input pixels
+// are ignored (albedo and confidence 0). No output is ever NaN or Inf.
 //
 // confidence.Y ∈ [0, 1] (DESIGN §5): the product of factors that fall to 0 where the model does
 // not explain the pixel: saturation (any input channel ≥ `saturation`), near-black input,
@@ -91,7 +98,7 @@ struct AlbedoOptions {
     /// Lighting solve on every stride-th pixel in x and y; 0 = automatic for Robust (smallest
     /// stride giving at most max_solve_pixels grid pixels), 1 for Thesis.
     int stride = 0;
-    int max_solve_pixels = 16384;
+    int max_solve_pixels = 4096;
     /// Robust: physically realisable light (non-negative ambient + directional lights). false:
     /// plain (weighted) least squares.
     bool nonnegative_light = true;
