@@ -121,8 +121,10 @@ TEST_P(AlbedoEdge, AllWhite)
     expect_all_finite(out, r, "white");
     EXPECT_NE(r.warning.find("saturated"), std::string::npos) << r.warning;
     for (float c : out.confidence) EXPECT_EQ(c, 0.0f);
-    if (GetParam() == AlbedoMethod::Robust)
+    if (GetParam() == AlbedoMethod::Robust) {
+        EXPECT_TRUE(r.fallback_used);
         EXPECT_NE(r.warning.find("all face pixels"), std::string::npos);
+    }
 }
 
 TEST_P(AlbedoEdge, NonFinitePixelsAndNormals)
@@ -204,8 +206,8 @@ TEST_P(AlbedoEdge, TikhonovFallbackBoundsTheCondition)
 
 INSTANTIATE_TEST_SUITE_P(Methods, AlbedoEdge,
                          ::testing::Values(AlbedoMethod::Thesis, AlbedoMethod::Robust),
-                         [](const auto& info) {
-                             return std::string(albedo_method_name(info.param));
+                         [](const auto& param_info) {
+                             return std::string(albedo_method_name(param_info.param));
                          });
 
 TEST(AlbedoInputsCheck, RejectsInconsistentInputsAndOptions)

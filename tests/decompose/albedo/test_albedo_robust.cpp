@@ -180,8 +180,12 @@ TEST(AlbedoConfidence, ZeroWhereSaturatedAndAtGrazingNormals)
     estimate_albedo(out.dst, in, AlbedoOptions{});
     for (std::size_t i = 0; i < s.count(); ++i) {
         if (s.mask[i] <= 0.5f) continue;
-        if (blue[i] >= 0.98f) EXPECT_EQ(out.confidence[i], 0.0f) << i;
-        if (s.nz[i] < 0.1f) EXPECT_EQ(out.confidence[i], 0.0f) << i;
+        if (blue[i] >= 0.98f) {
+            EXPECT_EQ(out.confidence[i], 0.0f) << i;
+        }
+        if (s.nz[i] < 0.1f) {
+            EXPECT_EQ(out.confidence[i], 0.0f) << i;
+        }
     }
     EXPECT_GT(saturated, 100u);
 }

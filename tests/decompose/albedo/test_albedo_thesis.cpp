@@ -240,8 +240,9 @@ TEST(AlbedoThesis, AlbedoStaysInUnitRangeAndShadingIsBL)
     for (std::size_t i = 0; i < s.count(); ++i) {
         EXPECT_GE(out.albedo[0][i], 0.0f);
         EXPECT_LE(out.albedo[0][i], 1.0f);
-        if (s.mask[i] > 0.5f)
+        if (s.mask[i] > 0.5f) {
             EXPECT_NEAR(out.shading[1][i], r.light.shade(1, s.nx[i], s.ny[i], s.nz[i]), 1e-5);
+        }
     }
     // Grey input: the three channels are identical.
     for (int t = 0; t < 9; ++t) {

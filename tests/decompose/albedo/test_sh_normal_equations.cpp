@@ -38,7 +38,9 @@ TEST(Nnls, SatisfiesKktOnRandomProblems)
                 EXPECT_GE(grad(j), -1e-9) << trial;
         }
         const Eigen::VectorXd unconstrained = G.ldlt().solve(h);
-        if (trial == 0) EXPECT_LT(unconstrained.minCoeff(), 0.0);
+        if (trial == 0) {
+            EXPECT_LT(unconstrained.minCoeff(), 0.0);
+        }
     }
 }
 
