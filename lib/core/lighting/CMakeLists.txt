@@ -1,1 +1,11 @@
-# facerelight::core — lighting
+# facerelight::core — lighting: lights, scenes, styles (DESIGN §7), their JSON files and the
+# style library.
+target_sources(facerelight_core PRIVATE
+  env_map.cpp
+  find_style.cpp
+  json_reader.cpp
+  parse_scene.cpp
+  pending_sh_stubs.cpp
+  save_style.cpp
+  scene_to_sh.cpp
+  transform_scene.cpp)

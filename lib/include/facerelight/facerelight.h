@@ -5,6 +5,7 @@
 #include <facerelight/error.h>
 #include <facerelight/image.h>
 #include <facerelight/image_io.h>
+#include <facerelight/lighting.h>
 #include <facerelight/mesh.h>
 #include <facerelight/parallel.h>
 #include <facerelight/paths.h>
