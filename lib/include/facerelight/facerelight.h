@@ -10,6 +10,7 @@
 #include <facerelight/parallel.h>
 #include <facerelight/paths.h>
 #include <facerelight/plugin.h>
+#include <facerelight/relight.h>
 #include <facerelight/session.h>
 #include <facerelight/sh.h>
 #include <facerelight/version.h>

@@ -1,0 +1,27 @@
+// Private: the composite pass — relit face over the plate (formulas in relight.h).
+#pragma once
+
+#include "relight/face_frame.h"
+
+#include <facerelight/export.h>
+#include <facerelight/relight.h>
+
+#include <vector>
+
+namespace facerelight::relight_detail {
+
+struct CompositeInputs {
+    const FaceFrame* frame = nullptr;
+    const ShadingBuffers* light = nullptr;       // new shading (+ specular) over the box
+    const std::vector<float>* weight = nullptr;  // matte weight over the box
+    RelightMode mode = RelightMode::Albedo;
+    float strength = 1.0f;
+    float ratio_guard = 0.2f;
+};
+
+/// Writes the box of `rgb_out` (R, G, B of the image) and `shading_out` (the face's shading
+/// layer); pixels of rgb_out where strength × weight is 0 are not written.
+FACERELIGHT_API void composite(float* const rgb_out[3], float* const shading_out[3],
+                               const CompositeInputs& in);
+
+}  // namespace facerelight::relight_detail

@@ -1,0 +1,212 @@
+// The relight renderer: runs the passes plan_relight() asks for (relight.h has the model).
+#include "relight/cast_shadows.h"
+#include "relight/composite.h"
+#include "relight/face_frame.h"
+#include "relight/face_matte.h"
+#include "relight/shade_lights.h"
+
+#include <facerelight/aov.h>
+#include <facerelight/error.h>
+#include <facerelight/relight.h>
+
+#include <cassert>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+namespace facerelight {
+
+using namespace relight_detail;
+
+namespace {
+
+class Stopwatch {
+public:
+    Stopwatch() : m_start(std::chrono::steady_clock::now()) {}
+    double ms() const
+    {
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - m_start)
+            .count();
+    }
+
+private:
+    std::chrono::steady_clock::time_point m_start;
+};
+
+bool needs_position(const Scene& scene)
+{
+    for (const Light& l : scene.lights)
+        if (l.type == LightType::Point || l.shadows) return true;
+    return false;
+}
+
+ExactLight prepare_light(const Light& l, const FaceFrame& frame, const Eigen::Matrix3f& to_working,
+                         float gain)
+{
+    ExactLight e;
+    e.type = l.type;
+    e.direction = l.direction.normalized();
+    e.position = l.position;
+    e.centre_distance2 = std::max(1e-6f, (l.position - frame.centre).squaredNorm());
+    e.rgb = to_working * (l.color * (l.intensity * gain));
+    e.wrap = l.wrap;
+    if (l.specular) e.specular = *l.specular;
+    return e;
+}
+
+// The SH-9 of lights `which` of the scene in the working space, × gain.
+ShLight sh_of(const Scene& scene, const std::vector<int>& which, const FaceFrame& frame,
+              const Eigen::Matrix3f& to_working, float gain)
+{
+    ShLight sum;
+    for (int i : which) sum += light_to_sh(scene.lights[std::size_t(i)], frame.centre);
+    return sh_color_transform(sum, to_working) * gain;
+}
+
+float* writable(Image& image, const std::string& layer, const char* comp, PixelType type)
+{
+    if (Channel* c = image.find(layer, comp)) return c->mutable_data();
+    return image.add_channel(layer.empty() ? std::string(comp) : layer + "." + comp, type);
+}
+
+}  // namespace
+
+RelightResult relight(Image& dst, const Image& src, const Scene& scene_in,
+                      const RelightOptions& options)
+{
+    const std::string file = aov::display_name(src);
+    const RelightPlan check = plan_relight(scene_in, options);  // validates the options first
+    const int faces = aov::face_count(src);
+    if (faces == 0)
+        throw Error(file +
+                    ": no face layers (N.X, N.Y, N.Z) - is this a facerelight AOV file? "
+                    "(make one with --decompose)");
+    if (options.face > faces)
+        throw Error(file + ": face " + std::to_string(options.face) + " asked, the image has " +
+                    std::to_string(faces));
+    const int face = options.face;
+    unsigned required = aov::kBeauty | aov::kAlbedo | aov::kShading | aov::kNormals | aov::kMask;
+    if (needs_position(scene_in)) required |= aov::kPosition;
+    const aov::FaceLayers layers = aov::face_layers(src, face, required);
+
+    RelightResult result;
+    // matte: runs first, everything else needs the face's box and centre.
+    Stopwatch matte_clock;
+    FaceFrame frame = measure_face(src, layers, face);
+    const float feather = options.feather_px < 0.0f ? default_feather(frame) : options.feather_px;
+    grow_frame(frame, 2 * feather_radius(feather) + 2);
+    const std::vector<float> weight = face_weight(frame, feather);
+    const double matte_ms = matte_clock.ms();
+    result.feather_px = feather;
+
+    // The lighting as it falls on this face: broad/short from the pose, then the view-axis turn.
+    Scene scene = scene_in;
+    if (options.use_key_side && scene.key_side) {
+        std::optional<float> yaw;
+        if (auto pose = aov::get_pose(src, face)) yaw = (*pose)[0];
+        KeySideResult ks = apply_key_side(scene, yaw, frame.centre.x());
+        scene = std::move(ks.scene);
+        result.notes.push_back(ks.note);
+    }
+    if (options.rotate_deg != 0.0f)
+        scene = rotate_scene(scene, options.rotate_deg, frame.centre.head<2>());
+    result.plan = plan_relight(scene, options);
+    // Turning about +z and mirroring x keep every light's l.z, so the plan cannot change.
+    assert(result.plan.passes.size() == check.passes.size());
+    (void)check;
+
+    const float gain = std::exp2(options.exposure);
+    const Eigen::Matrix3f& M = options.style_to_working;
+    std::map<int, ExactLight> exact;
+    for (const RelightPass& p : result.plan.passes)
+        if (p.kind == PassKind::DiffuseExact || p.kind == PassKind::CollapseCheck)
+            for (int i : p.lights)
+                exact[i] = prepare_light(scene.lights[std::size_t(i)], frame, M, gain);
+
+    ShadingBuffers buffers;
+    for (auto& s : buffers.shading) s.assign(frame.local_count(), 0.0f);
+    if (result.plan.has(PassKind::Specular))
+        for (auto& s : buffers.specular) s.assign(frame.local_count(), 0.0f);
+    std::map<int, std::vector<float>> visibility;
+    auto vis_of = [&](int i) -> const float* {
+        auto it = visibility.find(i);
+        return it == visibility.end() ? nullptr : it->second.data();
+    };
+
+    Image out = src;
+    for (RelightPass& pass : result.plan.passes) {
+        Stopwatch clock;
+        switch (pass.kind) {
+            case PassKind::Matte:
+                pass.milliseconds = matte_ms;
+                continue;
+            case PassKind::Shadow: {
+                const int i = pass.lights.front();
+                visibility[i] = cast_shadows(frame, exact.at(i),
+                                             scene.lights[std::size_t(i)].shadows->softness_px);
+                break;
+            }
+            case PassKind::DiffuseSh:
+                shade_sh(buffers, frame, sh_of(scene, pass.lights, frame, M, gain));
+                break;
+            case PassKind::DiffuseExact: {
+                const int i = pass.lights.front();
+                shade_exact(buffers, frame, exact.at(i), vis_of(i));
+                break;
+            }
+            case PassKind::Specular: {
+                const int i = pass.lights.front();
+                shade_specular(buffers, frame, exact.at(i), vis_of(i));
+                break;
+            }
+            case PassKind::CollapseCheck: {
+                std::vector<ExactLight> lights;
+                for (int i : pass.lights) lights.push_back(exact.at(i));
+                result.collapse =
+                    collapse_error(frame, sh_of(scene, pass.lights, frame, M, gain), lights);
+                break;
+            }
+            case PassKind::Composite: {
+                const std::string shading = aov::layer_prefix(face) + "shading";
+                float* const rgb[3] = {writable(out, "", "R", PixelType::Half),
+                                       writable(out, "", "G", PixelType::Half),
+                                       writable(out, "", "B", PixelType::Half)};
+                float* const sh[3] = {writable(out, shading, "R", PixelType::Half),
+                                      writable(out, shading, "G", PixelType::Half),
+                                      writable(out, shading, "B", PixelType::Half)};
+                CompositeInputs in;
+                in.frame = &frame;
+                in.light = &buffers;
+                in.weight = &weight;
+                in.mode = result.plan.mode;
+                in.strength = result.plan.strength;
+                in.ratio_guard = options.ratio_guard;
+                composite(rgb, sh, in);
+                break;
+            }
+        }
+        pass.milliseconds = clock.ms();
+    }
+
+    // facerelight:sh of the face: the whole rig's SH, mixed with the old one by the strength.
+    std::vector<int> all(scene.lights.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = int(i);
+    const ShLight fresh = sh_of(scene, all, frame, M, gain);
+    const float t = result.plan.strength;
+    ShLight mixed = fresh;
+    if (src.metadata().contains(aov::attribute(face, "sh"))) {
+        const ShLight old = aov::get_sh(src, face);
+        for (std::size_t k = 0; k < 27; ++k) mixed.c[k] = (1.0f - t) * old.c[k] + t * fresh.c[k];
+    } else if (t < 1.0f) {
+        result.notes.push_back("no " + aov::attribute(face, "sh") +
+                               " in the input: the new one is the new lighting, unmixed");
+    }
+    result.light = mixed;
+    aov::set_sh(out, face, mixed);
+    out.metadata().set_string(aov::attribute(face, "relitWith"),
+                              scene_in.name.empty() ? std::string("scene") : scene_in.name);
+    dst = std::move(out);
+    return result;
+}
+
+}  // namespace facerelight

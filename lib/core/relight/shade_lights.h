@@ -1,0 +1,28 @@
+// Private: the per-pixel diffuse and specular kernels of the relight passes. Each adds into the
+// box buffers at face pixels (a non-zero normal) and leaves other pixels alone.
+#pragma once
+
+#include "relight/face_frame.h"
+
+#include <facerelight/export.h>
+#include <facerelight/relight.h>
+
+namespace facerelight::relight_detail {
+
+/// shading_c += B(n)·L_c (one SH-9 evaluation per pixel for all collapsed lights).
+FACERELIGHT_API void shade_sh(ShadingBuffers& out, const FaceFrame& frame, const ShLight& light);
+/// shading_c += rgb_c · falloff · visibility · max(0, n·l)   (or the wrapped cosine).
+/// `visibility` is a box plane or nullptr (= 1).
+FACERELIGHT_API void shade_exact(ShadingBuffers& out, const FaceFrame& frame,
+                                 const ExactLight& light, const float* visibility);
+/// specular_c += k · rgb_c · falloff · visibility · D(h)·V(l, v)·(n·l), GGX D with α = r², the
+/// height-correlated Smith visibility V = 0.5 / (n·l·√((n·v)²(1 − α²) + α²) + n·v·√((n·l)²(1 −
+/// α²) + α²)) (Heitz 2014), v = +z, h = (l + v)/|l + v|.
+FACERELIGHT_API void shade_specular(ShadingBuffers& out, const FaceFrame& frame,
+                                    const ExactLight& light, const float* visibility);
+/// Max and RMS over face pixels and channels of (SH-9 of the lights) − (their exact shading),
+/// for `exact` runs.
+FACERELIGHT_API CollapseError collapse_error(const FaceFrame& frame, const ShLight& sh,
+                                             const std::vector<ExactLight>& lights);
+
+}  // namespace facerelight::relight_detail
