@@ -5,10 +5,12 @@
 #include <facerelight/error.h>
 #include <facerelight/image.h>
 #include <facerelight/image_io.h>
+#include <facerelight/lighting.h>
 #include <facerelight/mesh.h>
 #include <facerelight/parallel.h>
 #include <facerelight/paths.h>
 #include <facerelight/plugin.h>
+#include <facerelight/relight.h>
 #include <facerelight/session.h>
 #include <facerelight/sh.h>
 #include <facerelight/sh_convert.h>
