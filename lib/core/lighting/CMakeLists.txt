@@ -5,7 +5,7 @@ target_sources(facerelight_core PRIVATE
   find_style.cpp
   json_reader.cpp
   parse_scene.cpp
-  pending_sh_stubs.cpp
+ 
   save_style.cpp
   scene_to_sh.cpp
   transform_scene.cpp)

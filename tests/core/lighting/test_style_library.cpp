@@ -3,6 +3,7 @@
 
 #include <facerelight/error.h>
 #include <facerelight/lighting.h>
+#include <facerelight/sh_convert.h>
 
 #include <gtest/gtest.h>
 
@@ -61,9 +62,13 @@ TEST(StyleLibrary, UnderIsTheConvertedTable1)
     ASSERT_TRUE(s.from_sh);
     ASSERT_EQ(s.scene.lights.size(), 1u);
     const ShLight& L = s.scene.lights[0].sh;
-    EXPECT_FLOAT_EQ(L.at(0, 0), 4.1309f);
-    EXPECT_FLOAT_EQ(L.at(1, 4), 1.2600f);
-    EXPECT_FLOAT_EQ(L.at(2, 8), -0.2362f);
+    // The rows printed in DESIGN §4 (4 decimals) ...
+    EXPECT_NEAR(L.at(0, 0), 4.1309f, 5e-5f);
+    EXPECT_NEAR(L.at(1, 4), 1.2600f, 5e-5f);
+    EXPECT_NEAR(L.at(2, 8), -0.2362f, 5e-5f);
+    // ... and exactly what the 9x9 map gives for the published coefficients.
+    const ShLight mapped = sh_from_thesis_table1(kThesisTable1UnderLight);
+    for (int i = 0; i < 27; ++i) EXPECT_NEAR(L.c[std::size_t(i)], mapped.c[std::size_t(i)], 1e-5f) << i;
     const float c = std::sqrt(0.5f);
     EXPECT_NEAR(L.shade(0, 0.0f, -c, c), 1.67f, 0.01f);
     EXPECT_NEAR(L.shade(0, 0.0f, c, c), 0.47f, 0.01f);

@@ -1,7 +1,7 @@
 // PENDING the `sh` branch: tests that need sh_rotate_view_axis or sh_project_latlong (declared in
 // sh.h, implemented on another branch). Until that branch is merged, the library links against
 // weak stand-ins that throw "... pending ..." (lib/core/lighting/pending_sh_stubs.cpp) and these
-// tests SKIP; afterwards they run. Suite name: PendingShBranch.
+// tests SKIP; afterwards they run. Suite name: RelightRotationAndEnv.
 #include "relight_test_util.h"
 #include "test_data.h"
 
@@ -18,25 +18,8 @@
 namespace facerelight {
 namespace {
 
-bool sh_branch_pending()
+TEST(RelightRotationAndEnv, RotatingAnShStyleTurnsItsShading)
 {
-    try {
-        sh_rotate_view_axis(ShLight{}, 10.0f);
-        const float one[4] = {1, 1, 1, 1};
-        sh_project_latlong(one, one, one, 2, 2, 0.0f);
-    } catch (const Error& e) {
-        return std::string(e.what()).find("pending") != std::string::npos;
-    }
-    return false;
-}
-
-#define SKIP_IF_SH_PENDING() \
-    if (sh_branch_pending()) \
-    GTEST_SKIP() << "needs the sh branch (sh_rotate_view_axis, sh_project_latlong)"
-
-TEST(PendingShBranch, RotatingAnShStyleTurnsItsShading)
-{
-    SKIP_IF_SH_PENDING();
     const Scene under = find_style("under").scene;
     const Scene turned = rotate_scene(under, 90.0f);
     // +90° counter-clockwise: what lit a normal n now lights Rz(90°)·n.
@@ -50,9 +33,8 @@ TEST(PendingShBranch, RotatingAnShStyleTurnsItsShading)
     }
 }
 
-TEST(PendingShBranch, RelightRotateAgreesForShAndDirectionalLights)
+TEST(RelightRotationAndEnv, RelightRotateAgreesForShAndDirectionalLights)
 {
-    SKIP_IF_SH_PENDING();
     SyntheticAovOptions so;
     so.width = so.height = 96;
     const Image src = make_synthetic_aov(so);
@@ -72,9 +54,8 @@ TEST(PendingShBranch, RelightRotateAgreesForShAndDirectionalLights)
 
 // DESIGN §4: a constant white environment gives shading 1.0 for every normal. The map is found
 // relative to the scene file's folder.
-TEST(PendingShBranch, EnvLightFromTheSceneFolder)
+TEST(RelightRotationAndEnv, EnvLightFromTheSceneFolder)
 {
-    SKIP_IF_SH_PENDING();
     const std::string dir = test::scratch_dir();
     Image env(32, 16);
     for (const char* ch : {"R", "G", "B"}) env.add_channel(ch, PixelType::Float, 1.0f);
@@ -95,9 +76,8 @@ TEST(PendingShBranch, EnvLightFromTheSceneFolder)
     EXPECT_NEAR(light_to_sh(direct.lights[0]).shade(0, 0, 0, 1), 2.0f, 4e-3f);
 }
 
-TEST(PendingShBranch, MissingEnvFileNamesTheJsonPath)
+TEST(RelightRotationAndEnv, MissingEnvFileNamesTheJsonPath)
 {
-    SKIP_IF_SH_PENDING();
     try {
         parse_scene(R"({"lights": [{"type": "env", "file": "nope.hdr"}]})", "s.json", "/tmp");
         FAIL() << "no error";
