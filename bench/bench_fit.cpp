@@ -14,10 +14,12 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -65,6 +67,12 @@ Eigen::Matrix2Xf read_pts(const std::string& path)
 
 FitOptions g_options;
 
+struct Measured {
+    double ms = 0;
+    FitResult result;
+};
+std::map<std::string, Measured> g_measured;
+
 const FaceModel& model()
 {
     static const FaceModel m = load_face_model(shared_dir() + "/models/sfm");
@@ -104,6 +112,10 @@ void bench_fit(benchmark::State& state, const Case& c)
     state.counters["eos_pitch"] = c.eos_pose[1];
     state.counters["eos_roll"] = c.eos_pose[2];
     state.counters["corr"] = double(r.correspondences.size());
+    state.counters["scale"] = r.camera.scale;
+    state.counters["alpha_norm"] = r.shape.norm();
+    state.counters["alpha_max"] = r.shape.cwiseAbs().maxCoeff();
+    g_measured[c.name] = {mean_ms, r};
     std::ostringstream label;
     label << "stages ms: camera " << r.timings_ms.camera << " shape " << r.timings_ms.shape
           << " expr " << r.timings_ms.expression << " contour " << r.timings_ms.contour << " occl "
@@ -169,5 +181,25 @@ int main(int argc, char** argv)
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
+    if (!g_measured.empty()) {
+        std::printf("\n%-18s %8s %8s %6s | %7s %7s | %-20s %-20s | %5s\n", "image", "ms", "eos ms",
+                    "ratio", "RMS px", "eos RMS", "pose (y, p, r)", "eos pose", "s");
+        for (const Case& c : kCases) {
+            const auto it = g_measured.find(c.name);
+            if (it == g_measured.end()) continue;
+            const FitResult& r = it->second.result;
+            char ours[64], theirs[64];
+            std::snprintf(ours, sizeof ours, "(%.1f, %.1f, %.1f)", r.pose[0], r.pose[1], r.pose[2]);
+            std::snprintf(theirs, sizeof theirs, "(%.1f, %.1f, %.1f)", c.eos_pose[0], c.eos_pose[1],
+                          c.eos_pose[2]);
+            std::printf("%-18s %8.2f %8.0f %6.3f | %7.2f %7.2f | %-20s %-20s | %5.2f\n", c.name,
+                        it->second.ms, c.eos_ms, it->second.ms / c.eos_ms, r.rms_px, c.eos_rms,
+                        ours, theirs, r.camera.scale);
+        }
+        std::printf("lambda %g %s, %d iterations; eos: lambda 30 (pixel form), 5 iterations\n",
+                    double(g_options.lambda),
+                    g_options.lambda_in_eos_pixels ? "(eos pixel form)" : "mm^2",
+                    g_options.iterations);
+    }
     return 0;
 }

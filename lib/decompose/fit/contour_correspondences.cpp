@@ -29,6 +29,7 @@ void front_contour_correspondences(const FaceModel& model, const float* shape, c
     const bool right = yaw_degrees >= -threshold_degrees;
     const bool left = yaw_degrees <= threshold_degrees;
     // Selected landmarks and candidates; both sides concatenated when both apply (as eos).
+    // FaceFitter limits a side to 32 landmarks and 64 vertices; the bounds only guard memory.
     int lms[64], nl = 0;
     int verts[128], nv = 0;
     Eigen::Vector2f proj[128];
@@ -100,7 +101,7 @@ void OccludingContour::correspondences(const FaceModel& model, const float* shap
     if (m_away.empty() || model.edges.adjacent_faces.empty()) return;
     const std::vector<int>& candidates = boundary_vertices(model, shape, camera.rotation);
     if (candidates.empty()) return;
-    m_depth.rasterise(m_rotated, model.triangles, resolution);
+    m_depth.rasterise(m_rotated, model.triangles, resolution, &candidates);
     const float max_d2 = threshold * camera.scale;
     const float s = camera.scale;
     for (int v : candidates) {

@@ -27,7 +27,8 @@ bool ray_hits_triangle(const Eigen::Vector3f& origin, const Eigen::Vector3f& a,
 }
 
 void DepthBuffer::rasterise(const Eigen::Matrix3Xf& points,
-                            const std::vector<std::array<int, 3>>& triangles, int resolution)
+                            const std::vector<std::array<int, 3>>& triangles, int resolution,
+                            const std::vector<int>* only)
 {
     resolution = std::clamp(resolution, 1, 4096);
     const Eigen::Vector2f lo = points.topRows<2>().rowwise().minCoeff();
@@ -43,36 +44,57 @@ void DepthBuffer::rasterise(const Eigen::Matrix3Xf& points,
     m_start.assign(cells + 1, 0);
     m_tri_zmax.resize(triangles.size());
     m_tri_cells.resize(triangles.size());
-
-    // Pass 1: each triangle's cell range (its bounding box) and the count per cell.
     const float inv = 1.0f / m_cell;
-    auto cell_x = [&](float x) { return std::clamp(int((x - m_x0) * inv), 0, m_width - 1); };
-    auto cell_y = [&](float y) { return std::clamp(int((y - m_y0) * inv), 0, m_height - 1); };
+    // Each vertex's cell, once; a triangle's cell range (its bounding box) is then the range of
+    // its vertices' cells, the cell index being monotonic in x and y.
+    const Eigen::Index n = points.cols();
+    m_vertex_cells.resize(std::size_t(n));
+    for (Eigen::Index v = 0; v < n; ++v)
+        m_vertex_cells[std::size_t(v)] = {
+            std::clamp(int((points(0, v) - m_x0) * inv), 0, m_width - 1),
+            std::clamp(int((points(1, v) - m_y0) * inv), 0, m_height - 1)};
+    m_wanted.assign(cells, only ? 0 : 1);
+    if (only)
+        for (int v : *only) {
+            const auto& c = m_vertex_cells[std::size_t(v)];
+            m_wanted[index(c[0], c[1])] = 1;
+        }
+
+    // Pass 1: the triangles that overlap a wanted cell, and the count per cell.
+    m_touching.clear();
     for (std::size_t t = 0; t < triangles.size(); ++t) {
         const auto& tri = triangles[t];
-        const Eigen::Vector3f a = points.col(tri[0]), b = points.col(tri[1]),
-                              c = points.col(tri[2]);
-        auto& r = m_tri_cells[t];
-        r = {cell_x(std::min({a.x(), b.x(), c.x()})), cell_x(std::max({a.x(), b.x(), c.x()})),
-             cell_y(std::min({a.y(), b.y(), c.y()})), cell_y(std::max({a.y(), b.y(), c.y()}))};
-        const float zmax = std::max({a.z(), b.z(), c.z()});
-        m_tri_zmax[t] = zmax;
+        const auto& a = m_vertex_cells[std::size_t(tri[0])];
+        const auto& b = m_vertex_cells[std::size_t(tri[1])];
+        const auto& c = m_vertex_cells[std::size_t(tri[2])];
+        const std::array<int, 4> r = {std::min({a[0], b[0], c[0]}), std::max({a[0], b[0], c[0]}),
+                                      std::min({a[1], b[1], c[1]}), std::max({a[1], b[1], c[1]})};
+        float zmax = -std::numeric_limits<float>::infinity();
         for (int j = r[2]; j <= r[3]; ++j)
             for (int i = r[0]; i <= r[1]; ++i) {
                 const std::size_t k = index(i, j);
+                if (!m_wanted[k]) continue;
+                if (zmax == -std::numeric_limits<float>::infinity())
+                    zmax = std::max({points(2, tri[0]), points(2, tri[1]), points(2, tri[2])});
                 ++m_start[k + 1];
                 m_depth[k] = std::max(m_depth[k], zmax);
             }
+        m_tri_zmax[t] = zmax;
+        if (zmax != -std::numeric_limits<float>::infinity()) {
+            m_tri_cells[t] = r;
+            m_touching.push_back(int(t));
+        }
     }
     for (std::size_t k = 0; k < cells; ++k) m_start[k + 1] += m_start[k];
     // Pass 2: the lists, in triangle order.
     m_list.resize(std::size_t(m_start[cells]));
     std::vector<int>& fill = m_scratch;
     fill.assign(m_start.begin(), m_start.end() - 1);
-    for (std::size_t t = 0; t < triangles.size(); ++t) {
-        const auto& r = m_tri_cells[t];
+    for (int t : m_touching) {
+        const auto& r = m_tri_cells[std::size_t(t)];
         for (int j = r[2]; j <= r[3]; ++j)
-            for (int i = r[0]; i <= r[1]; ++i) m_list[std::size_t(fill[index(i, j)]++)] = int(t);
+            for (int i = r[0]; i <= r[1]; ++i)
+                if (m_wanted[index(i, j)]) m_list[std::size_t(fill[index(i, j)]++)] = t;
     }
 }
 
@@ -81,9 +103,8 @@ bool DepthBuffer::visible(int v, const Eigen::Matrix3Xf& points,
 {
     if (m_depth.empty()) return true;
     const Eigen::Vector3f p = points.col(v);
-    const int i = std::clamp(int((p.x() - m_x0) / m_cell), 0, m_width - 1);
-    const int j = std::clamp(int((p.y() - m_y0) / m_cell), 0, m_height - 1);
-    const std::size_t k = index(i, j);
+    const auto& cell = m_vertex_cells[std::size_t(v)];
+    const std::size_t k = index(cell[0], cell[1]);
     // A hit needs t = z_hit − p.z > 1e-4, so triangles entirely below that cannot occlude.
     const float limit = p.z() + 1e-4f;
     if (m_depth[k] <= limit) return true;

@@ -35,12 +35,13 @@ class FACERELIGHT_API DepthBuffer {
 public:
     /// Rasterises the triangles of `points` (3 × N, camera-aligned: x right, y up, z towards
     /// the viewer; any unit) into a grid with `resolution` cells along the longer side of the
-    /// points' xy bounding box. Both windings count (no culling).
+    /// points' xy bounding box. Both windings count (no culling). With `only`, just the cells
+    /// that hold one of those vertices are filled (all that visible() of those vertices reads).
     void rasterise(const Eigen::Matrix3Xf& points, const std::vector<std::array<int, 3>>& triangles,
-                   int resolution);
+                   int resolution, const std::vector<int>* only = nullptr);
     /// True if no triangle other than v's own lies in front of vertex `v`, i.e. on the ray
-    /// from points.col(v) toward +z (t > 1e-4). `points` and `triangles` are
-    /// those given to rasterise().
+    /// from points.col(v) toward +z (t > 1e-4). `points` and `triangles` are those given to
+    /// rasterise(), and v one of `only` if that was given.
     bool visible(int v, const Eigen::Matrix3Xf& points,
                  const std::vector<std::array<int, 3>>& triangles) const;
 
@@ -61,6 +62,9 @@ private:
     std::vector<float> m_tri_zmax;                // per triangle
     std::vector<std::array<int, 4>> m_tri_cells;  // per triangle: cells i0, i1, j0, j1
     std::vector<int> m_scratch;
+    std::vector<int> m_touching;                     // triangles overlapping a wanted cell
+    std::vector<std::array<int, 2>> m_vertex_cells;  // per vertex
+    std::vector<char> m_wanted;                      // per cell: filled
     int m_width = 0, m_height = 0;
     float m_x0 = 0, m_y0 = 0, m_cell = 1;
 };

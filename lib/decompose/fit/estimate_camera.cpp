@@ -6,8 +6,8 @@
 
 #include "fit/camera_solve.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include <cmath>
@@ -19,27 +19,31 @@ CameraStatus solve_camera(const Eigen::Ref<const Eigen::Matrix2Xd>& x,
 {
     const Eigen::Index n = X.cols();
     if (n < 4 || x.cols() != n) return CameraStatus::TooFewPoints;
-    // Centre and scale the model points: the solve is the same in exact arithmetic, and the
-    // columns [X 1] become comparable in size.
+    // With the model points centred (X' = X − c) the normal matrix of [X' 1] is
+    // block-diagonal, diag(X'X'ᵀ, n): the translation part is the mean image point and the
+    // linear part a 3 × 3 solve. The same least-squares solution as eos's 2n × 8 QR in exact
+    // arithmetic, better conditioned, and free of heap allocation.
     const Eigen::Vector3d c = X.rowwise().mean();
-    const double spread = std::sqrt((X.colwise() - c).squaredNorm() / double(n));
-    if (!(spread > 0.0) || !std::isfinite(spread)) return CameraStatus::CoplanarModel;
-    Eigen::Matrix<double, Eigen::Dynamic, 4> A(n, 4);
-    A.leftCols<3>() = ((X.colwise() - c) / spread).transpose();
-    A.col(3).setOnes();
-    Eigen::ColPivHouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, 4>> qr(A);
-    qr.setThreshold(1e-9);
-    if (qr.rank() < 4) return CameraStatus::CoplanarModel;
-    Eigen::Matrix<double, Eigen::Dynamic, 2> b(n, 2);
-    b.col(0) = x.row(0).transpose();
-    b.col(1) = -x.row(1).transpose();
-    const Eigen::Matrix<double, 4, 2> k = qr.solve(b);
-
-    // Undo the normalisation: x = a·(X − c)/σ + d  ⇒  R1 = a/σ, t = d − R1·c.
-    const Eigen::Vector3d R1 = k.col(0).head<3>() / spread;
-    const Eigen::Vector3d R2 = k.col(1).head<3>() / spread;
-    const double tx = k(3, 0) - R1.dot(c);
-    const double ty = -(k(3, 1) - R2.dot(c));
+    const Eigen::Vector2d m = x.rowwise().mean();
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    Eigen::Matrix<double, 3, 2> B = Eigen::Matrix<double, 3, 2>::Zero();
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const Eigen::Vector3d d = X.col(i) - c;
+        C.noalias() += d * d.transpose();
+        B.col(0) += d * (x(0, i) - m.x());
+        B.col(1) -= d * (x(1, i) - m.y());  // the y row is solved for −y (y points down)
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+    const Eigen::Vector3d ev = eig.eigenvalues();  // increasing
+    if (!(ev[2] > 0.0) || !std::isfinite(ev[2]) || ev[0] <= 1e-10 * ev[2])
+        return CameraStatus::CoplanarModel;
+    const Eigen::Matrix<double, 3, 2> K =
+        eig.eigenvectors() *
+        (ev.cwiseInverse().asDiagonal() * (eig.eigenvectors().transpose() * B));
+    const Eigen::Vector3d R1 = K.col(0), R2 = K.col(1);
+    // x = R1·(X − c) + m.x  ⇒  tx = m.x − R1·c;  −y = R2·(X − c) − m.y  ⇒  ty = m.y + R2·c.
+    const double tx = m.x() - R1.dot(c);
+    const double ty = m.y() + R2.dot(c);
     const double n1 = R1.norm(), n2 = R2.norm();
     if (!(n1 > 0.0 && n2 > 0.0) || !std::isfinite(n1 + n2 + tx + ty))
         return CameraStatus::DegenerateImage;
@@ -51,7 +55,7 @@ CameraStatus solve_camera(const Eigen::Ref<const Eigen::Matrix2Xd>& x,
     M.row(0) = r1;
     M.row(1) = r2;
     M.row(2) = r1.cross(r2);
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
     Eigen::Matrix3d U = svd.matrixU();
     Eigen::Matrix3d R = U * svd.matrixV().transpose();
     if (R.determinant() < 0.0) {

@@ -58,12 +58,15 @@ struct Work {
     Eigen::VectorXf shape;  // current full mesh S, 3N
     Eigen::VectorXd alpha, psi;
     std::vector<Correspondence> corr;
-    Eigen::Matrix2Xd x;  // correspondence image points
-    Eigen::Matrix3Xd X;  // their model points
-    RowMatrixXd A;       // 2m × (K' or E) design matrix
-    Eigen::VectorXd r;   // 2m residuals
-    Eigen::MatrixXd G;
-    Eigen::VectorXd h;
+    Eigen::Matrix2Xd x;               // correspondence image points
+    Eigen::Matrix3Xd X;               // their model points
+    RowMatrixXd A;                    // 2m × (K' or E) design matrix
+    Eigen::VectorXd r;                // 2m residuals
+    Eigen::MatrixXd G_shape, G_expr;  // normal matrices (K' × K', E × E)
+    Eigen::VectorXd h_shape, h_expr;
+    Eigen::LDLT<Eigen::MatrixXd> ldlt_shape, ldlt_expr;
+    NnlsSolver nnls;
+    Eigen::VectorXf alpha_f, psi_f;  // float copies for the mesh evaluation
     OccludingContour occluding;
     FitTimings t;
 
@@ -127,15 +130,17 @@ struct Work {
         }
     }
 
-    // (AᵀA + reg·I)·z = −Aᵀr over the first `cols` columns.
-    void normal_equations(int cols, double reg)
+    // (AᵀA + reg·I)·z = −Aᵀr over the first `cols` columns: G (full, symmetric) and h.
+    void normal_equations(int cols, double reg, Eigen::MatrixXd& G, Eigen::VectorXd& h)
     {
         const Eigen::Index rows = Eigen::Index(2 * corr.size());
         const auto Ab = A.topLeftCorner(rows, cols);
         G.setZero(cols, cols);
         G.selfadjointView<Eigen::Lower>().rankUpdate(Ab.transpose());
-        G = G.selfadjointView<Eigen::Lower>();
+        for (int i = 0; i < cols; ++i)
+            for (int j = i + 1; j < cols; ++j) G(i, j) = G(j, i);
         G.diagonal().array() += reg;
+        h.resize(cols);
         h.noalias() = -(Ab.transpose() * r.head(rows));
     }
 
@@ -149,8 +154,9 @@ struct Work {
         if (kp == 0) return;
         const auto t0 = Clock::now();
         build(cam, fitter->basis_rows, fitter->k, kp, false, true, options->lambda_in_eos_pixels);
-        normal_equations(kp, prior(options->lambda));
-        alpha = G.ldlt().solve(h);
+        normal_equations(kp, prior(options->lambda), G_shape, h_shape);
+        ldlt_shape.compute(G_shape);
+        alpha = ldlt_shape.solve(h_shape);
         t.shape += ms_since(t0);
     }
 
@@ -161,13 +167,12 @@ struct Work {
         const auto t0 = Clock::now();
         const bool pca = f.model->expression_kind == ExpressionKind::Pca;
         build(cam, f.expr_rows, f.e, f.e, true, false, options->lambda_in_eos_pixels);
-        normal_equations(f.e, pca ? prior(options->lambda_expression) : 0.0);
+        normal_equations(f.e, pca ? prior(options->lambda_expression) : 0.0, G_expr, h_expr);
         if (pca) {
-            psi = G.ldlt().solve(h);
+            ldlt_expr.compute(G_expr);
+            psi = ldlt_expr.solve(h_expr);
         } else {
-            Eigen::VectorXd solution;
-            nnls_normal(G, h, solution, options->nnls_max_iterations);
-            psi = solution;
+            nnls.solve(G_expr, h_expr, psi, options->nnls_max_iterations);
         }
         t.expression += ms_since(t0);
     }
@@ -177,8 +182,10 @@ struct Work {
         const auto t0 = Clock::now();
         const FaceModel& m = *fitter->model;
         shape = fitter->neutral;
-        if (kp > 0) shape.noalias() += m.rescaled_basis.leftCols(kp) * alpha.cast<float>();
-        if (psi.size() > 0) shape.noalias() += m.expressions * psi.cast<float>();
+        alpha_f = alpha.cast<float>();
+        psi_f = psi.cast<float>();
+        if (kp > 0) shape.noalias() += m.rescaled_basis.leftCols(kp) * alpha_f;
+        if (psi.size() > 0) shape.noalias() += m.expressions * psi_f;
         t.mesh += ms_since(t0);
     }
 
@@ -211,6 +218,33 @@ FaceFitter::FaceFitter(const FaceModel& model) : m_impl(std::make_unique<Impl>()
     if (model.rescaled_basis.rows() != model.mean.size() ||
         model.expressions.rows() != model.mean.size())
         throw Error("FaceFitter: the model's bases do not match its mean");
+    // A hand-made model must not make the fit read out of bounds.
+    auto check = [&](bool ok, const std::string& what) {
+        if (!ok) throw Error("FaceFitter: " + what);
+    };
+    for (const auto& t : model.triangles)
+        for (int v : t) check(v >= 0 && v < f.n, "triangle vertex index out of range");
+    for (const auto& lv : model.landmark_vertices)
+        check(lv.landmark >= 1 && lv.landmark <= 68 && lv.vertex >= 0 && lv.vertex < f.n,
+              "landmark mapping out of range");
+    for (const auto* side : {&model.model_contour.right, &model.model_contour.left}) {
+        check(side->size() <= 64, "more than 64 contour vertices per side");
+        for (int v : *side) check(v >= 0 && v < f.n, "contour vertex out of range");
+    }
+    for (const auto* side : {&model.contour_landmarks_right, &model.contour_landmarks_left}) {
+        check(side->size() <= 32, "more than 32 contour landmarks per side");
+        for (int l : *side) check(l >= 1 && l <= 68, "contour landmark out of range");
+    }
+    check(model.edges.adjacent_faces.size() == model.edges.adjacent_vertices.size(),
+          "inconsistent edge topology");
+    const int nt = int(model.triangles.size());
+    for (std::size_t i = 0; i < model.edges.adjacent_faces.size(); ++i) {
+        const auto& fa = model.edges.adjacent_faces[i];
+        const auto& ve = model.edges.adjacent_vertices[i];
+        check(fa[0] >= -1 && fa[0] < nt && fa[1] >= 0 && fa[1] < nt && ve[0] >= 0 && ve[0] < f.n &&
+                  ve[1] >= 0 && ve[1] < f.n,
+              "edge topology out of range");
+    }
     f.neutral = model.mean;
     if (model.expression_mean.size() == model.mean.size()) f.neutral += model.expression_mean;
     const std::size_t rows = std::size_t(model.mean.size());

@@ -42,7 +42,12 @@ struct FitOptions {
     /// Identity prior strength. By default the landmark residuals are measured in model
     /// millimetres (pixels divided by the camera scale s), so the prior does not depend on the
     /// face's size in the image: α minimises Σ‖r_px / s‖² + lambda·‖α‖², i.e. lambda is the
-    /// variance (mm²) of a landmark coordinate's error in model units.
+    /// variance (mm²) of a landmark coordinate's error in model units. eos's pixel-form λ
+    /// corresponds to lambda = 3·λ / s² (19 mm² for eos's λ = 30 at s = 2.18 px/mm, 250 mm² at
+    /// s = 0.6). The default, 8 mm² (σ ≈ 2.8 mm), gives on the five shared .pts images RMS
+    /// 3.39, 5.46, 6.52, 3.34, 11.38 px against eos's 3.69, 5.74, 7.03, 3.54, 12.04, with
+    /// ‖α‖ = 4 to 8 (a typical face of the prior has ‖α‖ ≈ √63 ≈ 8), where eos's pixel-form
+    /// prior pulls small faces toward the mean (‖α‖ ≈ 1 at s = 0.6 px/mm).
     float lambda = 8.0f;
     /// true: eos's pixel form instead, (AᵀA + 3·lambda·I)α = −Aᵀr with residuals in pixels and
     /// eos's Ω = 1/3 px⁻²; lambda = 30 then reproduces fit-model.cpp. For comparisons only: its
@@ -61,8 +66,10 @@ struct FitOptions {
     /// nearest far-side contour landmark is kept if d² ≤ threshold · s (s = px/mm; eos: 180).
     float occluding_distance_threshold = 180.0f;
     /// Depth-buffer resolution for the visibility of occluding-boundary vertices: cells along
-    /// the longer side of the rotated mesh's bounding box (~1 mm cells for the SFM).
-    int visibility_resolution = 192;
+    /// the longer side of the rotated mesh's bounding box (~3 mm cells for the SFM). The test
+    /// is exact (eos's ray cast) at any resolution; this only trades binning against per-cell
+    /// list length, i.e. speed.
+    int visibility_resolution = 64;
     int nnls_max_iterations = 100;  ///< Lawson–Hanson iteration limit (eos: 100)
 };
 

@@ -223,6 +223,26 @@ TEST(FitSynthetic, DegenerateLandmarksAreErrors)
     }
 }
 
+TEST(FitSynthetic, HandMadeModelsOutOfRangeAreRefused)
+{
+    FR_REQUIRE_SHARED(dir, "models/sfm");
+    FaceModel m = sfm();
+    m.landmark_vertices[3].vertex = 3448;
+    EXPECT_THROW(FaceFitter{m}, Error);
+    m = sfm();
+    m.model_contour.left.push_back(-1);
+    EXPECT_THROW(FaceFitter{m}, Error);
+    m = sfm();
+    m.edges.adjacent_faces[5][1] = 6736;
+    EXPECT_THROW(FaceFitter{m}, Error);
+    m = sfm();
+    m.contour_landmarks_right.push_back(69);
+    EXPECT_THROW(FaceFitter{m}, Error);
+    m = sfm();
+    m.triangles[0][2] = 5000;
+    EXPECT_THROW(FaceFitter{m}, Error);
+}
+
 TEST(FitSynthetic, OptionsSwitchStagesOff)
 {
     FR_REQUIRE_SHARED(dir, "models/sfm");
