@@ -313,9 +313,9 @@ FitResult FaceFitter::fit(const Eigen::Matrix2Xf& landmarks, int width, int heig
                     std::to_string(model.landmark_vertices.size()) +
                     " mapped landmarks are valid; at least 4 are needed");
 
-    w.corr.reserve(fixed.size() + 64);
+    w.corr.reserve(fixed.size() + 256);
     w.corr = fixed;
-    w.reserve(fixed.size() + 64);
+    w.reserve(fixed.size() + 256);
     Camera cam;
     switch (w.estimate(cam)) {
         case CameraStatus::Ok:

@@ -111,9 +111,11 @@ struct FitResult {
     std::vector<Correspondence> correspondences;  ///< those of the last camera/shape solve
 };
 
-/// Fits one model to many landmark sets. Construction precomputes what does not change between
-/// fits (per-vertex rows of the bases, the fixed landmark vertices); the model must outlive the
-/// fitter. fit() is const and may be called from several threads at once.
+/// Fits one model to many landmark sets. Construction checks the model's indices (a hand-made
+/// model cannot make the fit read out of bounds; Error otherwise) and precomputes what does not
+/// change between fits: per-vertex contiguous rows of the shape and expression bases (≈1 ms,
+/// 2.8 MB for the SFM). The model must outlive the fitter. fit() is const and may be called
+/// from several threads at once.
 class FACERELIGHT_API FaceFitter {
 public:
     explicit FaceFitter(const FaceModel& model);
@@ -122,8 +124,10 @@ public:
     FaceFitter& operator=(FaceFitter&&) noexcept;
 
     /// Fits to `landmarks` (2 × 68, iBUG order, image pixels of DESIGN §4) in an image of
-    /// width × height pixels. Landmarks with a non-finite coordinate or one beyond ±1e9 px are
-    /// treated as missing. Deterministic: the same input gives bit-identical output.
+    /// width × height pixels (checked, but the scaled-orthographic fit does not depend on them;
+    /// landmarks outside the image are used as they are). Landmarks with a non-finite
+    /// coordinate or one beyond ±1e9 px are treated as missing. Single-threaded and
+    /// deterministic: the same input gives bit-identical output.
     ///
     /// Throws Error if the image size is not positive, if fewer than 4 mapped landmarks are
     /// valid, or if their layout determines no camera (collinear, or all at one point): there
