@@ -15,6 +15,13 @@ Channel::Channel(std::string name, PixelType type, std::size_t count, float fill
     std::fill(m_data.get(), m_data.get() + count, fill);
 }
 
+Channel::Channel(std::string name, PixelType type, std::vector<float>&& pixels)
+    : m_name(std::move(name)), m_type(type), m_size(pixels.size())
+{
+    auto holder = std::make_shared<std::vector<float>>(std::move(pixels));
+    m_data = std::shared_ptr<float>(holder, holder->data());
+}
+
 std::size_t Channel::size() const
 {
     return m_size;
@@ -55,6 +62,14 @@ float* Image::add_channel(const std::string& name, PixelType type, float fill)
     }
     m_channels.push_back(std::move(ch));
     return m_channels.back().mutable_data();
+}
+
+void Image::add_channel(const std::string& name, PixelType type, std::vector<float>&& pixels)
+{
+    if (pixels.size() != pixel_count())
+        throw Error("channel " + name + " has " + std::to_string(pixels.size()) +
+                    " pixels, the image " + std::to_string(pixel_count()));
+    add_channel(name, Channel(name, type, std::move(pixels)));
 }
 
 void Image::add_channel(const std::string& name, const Channel& channel)

@@ -52,6 +52,8 @@ class FACERELIGHT_API Channel {
 public:
     Channel();
     Channel(std::string name, PixelType type, std::size_t count, float fill = 0.0f);
+    /// A channel that takes over `pixels` without copying them.
+    Channel(std::string name, PixelType type, std::vector<float>&& pixels);
 
     const std::string& name() const { return m_name; }
     void set_name(std::string name) { m_name = std::move(name); }
@@ -127,6 +129,8 @@ public:
 
     /// Adds (or replaces) a channel filled with `fill`; returns its pixels.
     float* add_channel(const std::string& name, PixelType type, float fill = 0.0f);
+    /// Adds (or replaces) a channel that takes over `pixels` (width × height) without a copy.
+    void add_channel(const std::string& name, PixelType type, std::vector<float>&& pixels);
     /// Adds (or replaces) a channel that shares the pixels of `channel` (renamed to `name`).
     void add_channel(const std::string& name, const Channel& channel);
     void remove_channel(std::string_view name);
