@@ -55,7 +55,8 @@ FACERELIGHT_API void write_pts(const std::string& path, const Landmarks& points,
 FACERELIGHT_API double landmark_error(const Landmarks& points, const Landmarks& reference);
 
 /// A non-owning view of an 8-bit interleaved image: 1 channel (grey) or 3 (R, G, B), rows top
-/// first. The detector expects sRGB-encoded values (DESIGN §3: the caller makes the copy).
+/// first. The detector expects sRGB-encoded values (DESIGN §3: the caller makes the copy, of
+/// the data window). Boxes and landmarks are relative to the view's top-left pixel.
 struct ImageView8 {
     const std::uint8_t* data = nullptr;
     int width = 0;
@@ -84,25 +85,33 @@ enum class UpsamplePolicy : std::uint8_t {
                // can add false positives, e.g. on skimage's astronaut suit at 2×)
 };
 
-/// The detection strategy (measured figures: tests/decompose/landmarks, LandmarkTiming).
+/// The box side (px, in the image a pass runs on) below which dlib's detector finds nothing: its
+/// 80×80 window reports boxes of ~72 px.
+inline constexpr float kMinDetectableFace = 72.0f;
+
+/// The detection strategy (measured: tests/decompose/landmarks/test_landmark_timing.cpp).
 ///
 /// dlib's HOG detector scans a 5/6 image pyramid with an 80×80 window, so it finds faces whose
-/// box is ≳ kMinDetectableFace px in the image it runs on, and its cost grows with the pixels it
-/// scans (~50–150 ms per megapixel on one core here). detect() therefore runs passes at scales
-///   s₀ = min(1, max_detect_side / max(width, height)),  then s ← (s < 1 ? min(1, 2s) : 2s),
-/// while s ≤ max(s₀, min(max_upsample, kMinDetectableFace / min_face_size)) and, after the
-/// first pass, width·height·s² ≤ max_pass_pixels. A pass resamples the image (antialiased
-/// triangle filter) to s and detects there; boxes are mapped back to full resolution, boxes of
-/// different passes that overlap (IoU > 0.5 or 70 % of the smaller box covered) are merged
-/// keeping the higher score, and the 68 landmarks are always predicted on the full-resolution
-/// image.
+/// box is ≳ kMinDetectableFace px in the image it scans, and its cost grows with the pixels it
+/// scans. detect() therefore runs passes at scales (relative to full resolution)
+///   s₀ = min(1, max_detect_side / longest side),
+///   then s ← min(s < 1 ? min(1, 2s) : 2s, limit, √(max_pass_pixels / (width·height)))
+///   as long as that grows s by at least 25 %, where
+///   limit = max(s₀, min(max_upsample, kMinDetectableFace / min_face_size)).
+/// A 512² photo is scanned at 1 then 2; 1920×1080 at 0.533, 1, 1.474; 3600² at 0.284, 0.569.
+/// UpsamplePolicy decides how many of them run. A pass scans a resampled 8-bit copy (box
+/// average + triangle filter when reducing, bilinear when enlarging); its boxes are mapped back
+/// to full resolution, and boxes of different passes that overlap (IoU > 0.5 or 70 % of the
+/// smaller covered) are merged, keeping the higher score. The 68 landmarks are always
+/// predicted on the full-resolution image (on the annotated shared images that is as accurate
+/// as or more accurate than on a half-size copy).
 struct DetectOptions {
-    /// Longest side of the first pass; larger images are downscaled to it.
+    /// Longest side of the first pass; larger images are reduced to it.
     int max_detect_side = 1024;
     UpsamplePolicy upsample = UpsamplePolicy::IfNoFace;
     /// Smallest face box side wanted, in full-resolution pixels: smaller detections are dropped
     /// and finer passes go only as far as needed to detect a face of this size.
-    float min_face_size = 36.0f;
+    float min_face_size = 32.0f;
     /// Largest upsampling factor of a pass (relative to full resolution).
     float max_upsample = 2.0f;
     /// Pixel budget of every pass after the first (an upsampled 2× pass of a 1 MP image is 4 MP).
@@ -110,9 +119,6 @@ struct DetectOptions {
     /// Added to dlib's detection threshold (> 0: fewer, surer faces).
     double score_threshold = 0.0;
 };
-
-/// The box side (px, in the image a pass runs on) below which dlib's detector finds nothing.
-inline constexpr float kMinDetectableFace = 72.0f;
 
 /// One face found by detect().
 struct DetectedFace {

@@ -4,6 +4,7 @@
 // Prints the model load time, per image and per scale the resampling and detection times,
 // the landmark time, and the cost on a 3600×3600 (13 MP) copy of fr_biden_official.jpg.
 #include <facerelight/landmarks.h>
+#include <facerelight/parallel.h>
 
 #include "landmark_test_images.h"
 
@@ -99,6 +100,16 @@ TEST(LandmarkTiming, DISABLED_Report)
         "landmarks %.1f ms\n",
         big.width, big.height, big.width * double(big.height) / 1e6, n, s.total_ms, s.landmarks_ms);
     print_passes(s);
+
+    // The split pyramid scan and the resampling use parallel_for: one thread against two.
+    const int threads = thread_count();
+    for (int t : {1, 2}) {
+        set_thread_count(t);
+        const DetectStats st = best_of(d, big.view(), {}, 3, &n);
+        std::printf("threads %d: total %.1f ms\n", t, st.total_ms);
+        print_passes(st);
+    }
+    set_thread_count(threads);
 
     // Landmarks predicted on the 3× image, mapped back, against those of the original.
     const auto a = d.detect(small.view());
