@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <thread>
 
 using namespace facerelight;
 
@@ -278,6 +279,25 @@ TEST(LandmarkDetector, GreyStrideAndThreadsGiveIdenticalResults)
     set_thread_count(threads);
     ASSERT_EQ(one.size(), 1u);
     EXPECT_TRUE(same(one, two));
+}
+
+TEST(LandmarkDetector, ConcurrentCallsAgree)
+{
+    // detect() is const and documented thread-safe: two callers at once get the serial result.
+    FR_REQUIRE_LANDMARK_MODEL();
+    FR_REQUIRE_SHARED(a_path, "data/faces/voc_2008_002506.jpg");
+    FR_REQUIRE_SHARED(b_path, "data/faces/lfpw_image_0004.png");
+    const Image8 a = test::load_image8(a_path), b = test::load_image8(b_path);
+    const auto a1 = detector().detect(a.view()), b1 = detector().detect(b.view());
+    std::vector<DetectedFace> a2, b2;
+    std::thread ta([&] { a2 = LandmarkDetector::shared().detect(a.view()); });
+    std::thread tb([&] { b2 = LandmarkDetector::shared().detect(b.view()); });
+    ta.join();
+    tb.join();
+    ASSERT_EQ(a1.size(), a2.size());
+    ASSERT_EQ(b1.size(), b2.size());
+    for (std::size_t i = 0; i < a1.size(); ++i) EXPECT_EQ(a1[i].landmarks, a2[i].landmarks);
+    for (std::size_t i = 0; i < b1.size(); ++i) EXPECT_EQ(b1[i].landmarks, b2[i].landmarks);
 }
 
 TEST(LandmarkDetector, FaceCutByTheImageEdge)

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 
 using namespace facerelight;
@@ -27,6 +28,14 @@ double now_ms()
         .count();
 }
 
+/// Process CPU time (all threads), in ms: less disturbed than wall time on a shared machine.
+double cpu_ms()
+{
+    return 1000.0 * double(std::clock()) / CLOCKS_PER_SEC;
+}
+
+double g_last_cpu_ms = 0;  // CPU time of the fastest run of the last best_of()
+
 /// The fastest of `runs` calls (the machine is shared: the minimum is the least disturbed).
 DetectStats best_of(const LandmarkDetector& d, const ImageView8& v, const DetectOptions& o,
                     int runs, std::size_t* faces)
@@ -35,8 +44,13 @@ DetectStats best_of(const LandmarkDetector& d, const ImageView8& v, const Detect
     best.total_ms = 1e30;
     for (int i = 0; i < runs; ++i) {
         DetectStats s;
+        const double c0 = cpu_ms();
         *faces = d.detect(v, o, &s).size();
-        if (s.total_ms < best.total_ms) best = s;
+        const double cpu = cpu_ms() - c0;
+        if (s.total_ms < best.total_ms) {
+            best = s;
+            g_last_cpu_ms = cpu;
+        }
     }
     return best;
 }
@@ -71,8 +85,9 @@ TEST(LandmarkTiming, DISABLED_Report)
         const Image8 img = test::load_image8(f.string());
         std::size_t n = 0;
         const DetectStats s = best_of(d, img.view(), {}, 3, &n);
-        std::printf("%-36s %5dx%-5d faces %zu  total %7.1f ms  landmarks %5.1f ms\n",
-                    f.filename().c_str(), img.width, img.height, n, s.total_ms, s.landmarks_ms);
+        std::printf("%-36s %5dx%-5d faces %zu  total %7.1f ms (cpu %7.1f)  landmarks %5.1f ms\n",
+                    f.filename().c_str(), img.width, img.height, n, s.total_ms, g_last_cpu_ms,
+                    s.landmarks_ms);
         print_passes(s);
     }
 
@@ -106,7 +121,7 @@ TEST(LandmarkTiming, DISABLED_Report)
     for (int t : {1, 2}) {
         set_thread_count(t);
         const DetectStats st = best_of(d, big.view(), {}, 3, &n);
-        std::printf("threads %d: total %.1f ms\n", t, st.total_ms);
+        std::printf("threads %d: total %.1f ms (cpu %.1f ms)\n", t, st.total_ms, g_last_cpu_ms);
         print_passes(st);
     }
     set_thread_count(threads);
