@@ -93,7 +93,8 @@ inline constexpr float kMinDetectableFace = 72.0f;
 ///
 /// dlib's HOG detector scans a 5/6 image pyramid with an 80×80 window, so it finds faces whose
 /// box is ≳ kMinDetectableFace px in the image it scans, and its cost grows with the pixels it
-/// scans. detect() therefore runs passes at scales (relative to full resolution)
+/// scans (~95 ms of CPU per megapixel here; a pass of more than 0.1 MP is split over two
+/// threads). detect() therefore runs passes at scales (relative to full resolution)
 ///   s₀ = min(1, max_detect_side / longest side),
 ///   then s ← min(s < 1 ? min(1, 2s) : 2s, limit, √(max_pass_pixels / (width·height)))
 ///   as long as that grows s by at least 25 %, where
