@@ -64,6 +64,10 @@ std::vector<OptionSpec> relight_options()
          "evaluate every light exactly instead of collapsing diffuse lights to SH",
          {"0", "1"}},
         {"face", "1", "which face: N (1 = largest) or all", {}},
+        {"match-exposure",
+         "1 for styles, else 0",
+         "scale the new light so the face keeps its mean brightness",
+         {"0", "1"}},
     };
 }
 
@@ -78,6 +82,9 @@ RelightOptions parse_relight_options(const Options& o, const Image& img, Session
     if (o.has("feather") && o.get("feather") != "auto")
         r.feather_px = float(o.get_number("feather", 0.0, 0.0, 10000.0));
     r.exact = o.get_bool("exact", false);
+    // Styles are looks: by default they keep the face's exposure. Scenes, maps and other shots
+    // carry physical intensities and are used as given.
+    r.match_exposure = o.get_bool("match-exposure", o.command() == "relight");
     if (with_style_matrix)
         r.style_to_working =
             matrix_between(session, kStyleSpace, working_space_of(img, session.color()));

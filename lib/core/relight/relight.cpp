@@ -69,6 +69,36 @@ float* writable(Image& image, const std::string& layer, const char* comp, PixelT
     return image.add_channel(layer.empty() ? std::string(comp) : layer + "." + comp, type);
 }
 
+// match_exposure: the gain that brings the 98th percentile of the new diffuse luminance over the
+// face (mask > 0.5), as rendered (exact lights and shadows included), to that of the source
+// shading. Exposing for the highlights keeps a rim or split light dark where it should be, where
+// matching the mean would lift its fill.
+float exposure_match_gain(const FaceFrame& frame, const ShadingBuffers& buffers)
+{
+    const aov::FaceLayers& L = frame.layers;
+    std::vector<float> old_luma, new_luma;
+    for (int j = 0; j < frame.height; ++j)
+        for (int i = 0; i < frame.width; ++i) {
+            const std::size_t g = frame.global(i, j);
+            if (!(L.mask[g] > 0.5f) || !frame.on_face(g)) continue;
+            const std::size_t l = std::size_t(j) * std::size_t(frame.width) + std::size_t(i);
+            new_luma.push_back(0.2126f * buffers.shading[0][l] + 0.7152f * buffers.shading[1][l] +
+                               0.0722f * buffers.shading[2][l]);
+            old_luma.push_back(0.2126f * L.shading[0][g] + 0.7152f * L.shading[1][g] +
+                               0.0722f * L.shading[2][g]);
+        }
+    if (new_luma.empty()) return 1.0f;
+    auto p98 = [](std::vector<float>& v) {
+        auto nth = v.begin() + std::ptrdiff_t(0.98 * double(v.size() - 1));
+        std::nth_element(v.begin(), nth, v.end());
+        return *nth;
+    };
+    const float o = p98(old_luma), n = p98(new_luma);
+    // A light that leaves the face (nearly) black cannot be matched: keep it as given.
+    if (!(o > 0.0f) || !(n > 1e-3f * o) || !std::isfinite(o / n)) return 1.0f;
+    return o / n;
+}
+
 }  // namespace
 
 RelightResult relight(Image& dst, const Image& src, const Scene& scene_in,
@@ -115,8 +145,8 @@ RelightResult relight(Image& dst, const Image& src, const Scene& scene_in,
     assert(result.plan.passes.size() == check.passes.size());
     (void)check;
 
-    const float gain = std::exp2(options.exposure);
     const Eigen::Matrix3f& M = options.style_to_working;
+    const float gain = std::exp2(options.exposure);
     std::map<int, ExactLight> exact;
     for (const RelightPass& p : result.plan.passes)
         if (p.kind == PassKind::DiffuseExact || p.kind == PassKind::CollapseCheck)
@@ -167,6 +197,12 @@ RelightResult relight(Image& dst, const Image& src, const Scene& scene_in,
                 break;
             }
             case PassKind::Composite: {
+                if (options.match_exposure) {
+                    result.exposure_gain = exposure_match_gain(frame, buffers);
+                    for (auto* set : {&buffers.shading, &buffers.specular})
+                        for (auto& plane : *set)
+                            for (float& v : plane) v *= result.exposure_gain;
+                }
                 const std::string shading = aov::layer_prefix(face) + "shading";
                 float* const rgb[3] = {writable(out, "", "R", PixelType::Half),
                                        writable(out, "", "G", PixelType::Half),
@@ -191,7 +227,7 @@ RelightResult relight(Image& dst, const Image& src, const Scene& scene_in,
     // facerelight:sh of the face: the whole rig's SH, mixed with the old one by the strength.
     std::vector<int> all(scene.lights.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = int(i);
-    const ShLight fresh = sh_of(scene, all, frame, M, gain);
+    const ShLight fresh = sh_of(scene, all, frame, M, gain * result.exposure_gain);
     const float t = result.plan.strength;
     ShLight mixed = fresh;
     if (src.metadata().contains(aov::attribute(face, "sh"))) {

@@ -1,2 +1,2 @@
-# facerelight::decompose — pipeline
-target_sources(facerelight_decompose PRIVATE placeholder.cpp)
+# facerelight::decompose — pipeline: photo → AOV image (decompose.h).
+target_sources(facerelight_decompose PRIVATE decomposer.cpp aov_writer.cpp)
