@@ -32,8 +32,6 @@ int fail(const std::string& message)
 
 int main(int argc, char** argv)
 {
-    // Debian's OIIO prints "OIIO DEBUG" lines unless told not to (ENVIRONMENT.md).
-    setenv("OPENIMAGEIO_DEBUG", "0", 0);
     try {
         std::vector<std::string> args(argv + 1, argv + argc);
         CommandRegistry registry;

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <atomic>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +21,13 @@ namespace facerelight {
 namespace {
 
 constexpr int kBandRows = 64;
+
+// Debian's OIIO prints "OIIO DEBUG:" lines on stderr unless told not to (ENVIRONMENT.md); a
+// user who sets $OPENIMAGEIO_DEBUG keeps OIIO's own behaviour.
+const bool g_quiet_oiio = [] {
+    if (!std::getenv("OPENIMAGEIO_DEBUG")) OIIO::attribute("debug", 0);
+    return true;
+}();
 
 PixelType pixel_type_of(OIIO::TypeDesc t)
 {

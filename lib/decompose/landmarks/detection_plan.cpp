@@ -28,6 +28,9 @@ std::vector<float> detection_scales(int width, int height, const DetectOptions& 
     const double pixels = double(width) * double(height);
     const double s0 = std::min(1.0, double(o.max_detect_side) / double(std::max(width, height)));
     std::vector<float> scales{float(s0)};
+    // Only a reduced first pass gets the half step: at full resolution the ladder's next pass is
+    // 2×, and a half step there only adds false positives (skimage_astronaut.png's suit at 0.91).
+    if (o.half_step && s0 < 1.0) scales.push_back(float(s0 * std::sqrt(5.0 / 6.0)));
     if (o.upsample == UpsamplePolicy::Never) return scales;
 
     // The finest scale worth scanning: where a min_face_size face reaches the detector's window.

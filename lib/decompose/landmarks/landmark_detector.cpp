@@ -323,7 +323,8 @@ std::vector<DetectedFace> LandmarkDetector::detect(const ImageView8& image,
 
     DetectStats local;
     std::vector<DetectedFace> faces;
-    for (const float s : scales) {
+    for (std::size_t si = 0; si < scales.size(); ++si) {
+        const float s = scales[si];
         DetectionPass pass;
         pass.scale = s;
         pass.width = std::max(1, int(std::lround(double(full.width) * s)));
@@ -356,7 +357,9 @@ std::vector<DetectedFace> LandmarkDetector::detect(const ImageView8& image,
             if (f.size() >= options.min_face_size) found.push_back(f);
         }
         merge_faces(faces, found);
-        if (!faces.empty() && options.upsample != UpsamplePolicy::Always) break;
+        // The half step (the only scale below the first) belongs to the first pass: both run.
+        const bool first_group = si == 0 && scales.size() > 1 && scales[1] < scales[0];
+        if (!faces.empty() && options.upsample != UpsamplePolicy::Always && !first_group) break;
     }
 
     const auto t_lm = Clock::now();

@@ -20,12 +20,32 @@ DetectedFace face(float left, float top, float side, float score)
     return f;
 }
 
+// The ladder of doublings alone, without the half-step pass.
+DetectOptions ladder()
+{
+    DetectOptions o;
+    o.half_step = false;
+    return o;
+}
+
 }  // namespace
+
+TEST(DetectionScales, HalfStepScansBetweenPyramidLevels)
+{
+    const auto s = detection_scales(1920, 1080, {});
+    ASSERT_GE(s.size(), 2u);
+    EXPECT_NEAR(s[0], 1024.0 / 1920.0, 1e-6);
+    EXPECT_NEAR(s[1], 1024.0 / 1920.0 * std::sqrt(5.0 / 6.0), 1e-6);
+    DetectOptions o;
+    o.upsample = UpsamplePolicy::Never;
+    EXPECT_EQ(detection_scales(2048, 1024, o).size(), 2u);
+    EXPECT_EQ(detection_scales(512, 512, o).size(), 1u);  // full resolution: no half step
+}
 
 TEST(DetectionScales, SmallImageScansAtFullResolutionThenTwice)
 {
     // 72 px / 32 px (min_face_size) > 2 (max_upsample): the ladder stops at 2×.
-    const auto s = detection_scales(512, 512, {});
+    const auto s = detection_scales(512, 512, ladder());
     ASSERT_EQ(s.size(), 2u);
     EXPECT_FLOAT_EQ(s[0], 1.0f);
     EXPECT_FLOAT_EQ(s[1], 2.0f);
@@ -35,13 +55,13 @@ TEST(DetectionScales, LargeImageStartsDownscaledAndRespectsTheBudget)
 {
     // 3600² (13 MP): first pass at 1024/3600; the next doubling stays under 4.5 MP; 1.0 would
     // be 13 MP, so the budget caps the step at sqrt(4.5e6 / 3600²) = 0.589 < 1.25 × 0.569.
-    const auto s = detection_scales(3600, 3600, {});
+    const auto s = detection_scales(3600, 3600, ladder());
     ASSERT_EQ(s.size(), 2u);
     EXPECT_NEAR(s[0], 1024.0 / 3600.0, 1e-6);
     EXPECT_NEAR(s[1], 2048.0 / 3600.0, 1e-6);
 
     // 1920×1080: 0.533, then 1 (snapped at full resolution), then the budget's 1.474.
-    const auto t = detection_scales(1920, 1080, {});
+    const auto t = detection_scales(1920, 1080, ladder());
     ASSERT_EQ(t.size(), 3u);
     EXPECT_NEAR(t[0], 1024.0 / 1920.0, 1e-6);
     EXPECT_FLOAT_EQ(t[1], 1.0f);
@@ -50,11 +70,11 @@ TEST(DetectionScales, LargeImageStartsDownscaledAndRespectsTheBudget)
 
 TEST(DetectionScales, PolicyAndMinimumFaceSize)
 {
-    DetectOptions o;
+    DetectOptions o = ladder();
     o.upsample = UpsamplePolicy::Never;
     EXPECT_EQ(detection_scales(512, 512, o).size(), 1u);
 
-    o = {};
+    o = ladder();
     o.min_face_size = 48;  // 72 / 48 = 1.5: one upsampled pass at 1.5×
     auto s = detection_scales(512, 512, o);
     ASSERT_EQ(s.size(), 2u);
@@ -63,7 +83,7 @@ TEST(DetectionScales, PolicyAndMinimumFaceSize)
     o.min_face_size = 200;  // faces that large are found at 1×: no upsampling
     EXPECT_EQ(detection_scales(512, 512, o).size(), 1u);
 
-    o = {};
+    o = ladder();
     o.max_detect_side = 256;  // 0.5, then 1, then 2
     s = detection_scales(512, 256, o);
     ASSERT_EQ(s.size(), 3u);

@@ -114,7 +114,9 @@ TEST(LandmarkDetector, ThreeFacesInVoc)
     FR_REQUIRE_SHARED(path, "data/faces/voc_2008_002506.jpg");
     const Image8 img = test::load_image8(path);
     DetectStats stats;
-    const auto faces = detector().detect(img.view(), {}, &stats);
+    DetectOptions o;
+    o.half_step = false;  // dlib's own boxes at 1×
+    const auto faces = detector().detect(img.view(), o, &stats);
     ASSERT_EQ(faces.size(), 3u);
     ASSERT_EQ(stats.passes.size(), 1u);  // found at 1×: no upsampled pass
     // The boxes a plain dlib call reports at 1× (inclusive pixels [123 54 227 158],
@@ -138,6 +140,7 @@ TEST(LandmarkDetector, FullResolutionPassMatchesPlainDlib)
     DetectOptions o;
     o.max_detect_side = 4096;
     o.upsample = UpsamplePolicy::Never;
+    o.half_step = false;
     const auto faces = detector().detect(img.view(), o);
     ASSERT_EQ(faces.size(), 1u);
     EXPECT_NEAR(faces[0].box.left, 526.5f, 1.0f);
