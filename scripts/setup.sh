@@ -33,7 +33,7 @@ packages=(cmake g++ ninja-build pkg-config
   libopenexr-dev openexr libimath-dev libeigen3-dev
   libdlib-dev libdlib-data libblas-dev liblapack-dev
   libopencv-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
-  python3-openimageio python3-numpy gnuplot-nox hyperfine)
+  python3-openimageio python3-numpy gnuplot-nox hyperfine fonts-dejavu-core)
 if [ "$apt" = 1 ]; then
   missing=()
   for p in "${packages[@]}"; do
