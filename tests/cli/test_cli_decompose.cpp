@@ -63,7 +63,8 @@ TEST(CliDecompose, EverySharedPortraitPassesTheContractCheck)
     std::sort(photos.begin(), photos.end());
     std::vector<std::string> args;
     for (const auto& p : photos)
-        args.insert(args.end(), {p.string(), "--decompose", "-o", dir + "/" + p.stem().string() + ".exr"});
+        args.insert(args.end(),
+                    {p.string(), "--decompose", "-o", dir + "/" + p.stem().string() + ".exr"});
     const auto r = run_host(args);
     ASSERT_EQ(r.status, 0) << r.err;
     int checked = 0;
@@ -98,7 +99,8 @@ TEST(CliDecompose, SeveralFacesMatchTheirAnnotations)
     const Image aov = read_image(dir + "/voc.exr");
     ASSERT_EQ(aov::face_count(aov), 3);
     for (int k = 0; k < 3; ++k) {
-        const std::string pts = shared_path("data/faces/voc_2008_002506_face" + std::to_string(k) + ".pts");
+        const std::string pts =
+            shared_path("data/faces/voc_2008_002506_face" + std::to_string(k) + ".pts");
         ASSERT_FALSE(pts.empty());
         double best = 1e9;
         for (int f = 1; f <= 3; ++f) best = std::min(best, landmark_nme(aov, f, pts, 0));
@@ -127,7 +129,8 @@ TEST(CliDecompose, ThesisAlgorithmWithGivenLandmarks)
     FR_REQUIRE_SHARED(img, "data/faces/lfpw_image_0004.png");
     FR_REQUIRE_SHARED(pts, "data/faces/lfpw_image_0004.pts");
     const std::string dir = scratch_dir();
-    const auto r = run_host({img, "--decompose:albedo=thesis:landmarks=" + pts, "-o", dir + "/t.exr"});
+    const auto r =
+        run_host({img, "--decompose:albedo=thesis:landmarks=" + pts, "-o", dir + "/t.exr"});
     ASSERT_EQ(r.status, 0) << r.err;
     const Image aov = read_image(dir + "/t.exr");
     const std::string fit = aov.metadata().get_string("facerelight:fit").value_or("");
@@ -147,7 +150,8 @@ TEST(CliDecompose, GeometryReuseSolvesOnlyLightingAndAlbedo)
                            "-d", "half", "-o", dir + "/dark.exr"})
                   .status,
               0);
-    const auto r = run_host({dir + "/dark.exr", "--decompose:geometry=" + dir + "/a.exr", "-o", dir + "/b.exr"});
+    const auto r = run_host(
+        {dir + "/dark.exr", "--decompose:geometry=" + dir + "/a.exr", "-o", dir + "/b.exr"});
     ASSERT_EQ(r.status, 0) << r.err;
     const Image a = read_image(dir + "/a.exr"), b = read_image(dir + "/b.exr");
     for (const char* ch : {"N.X", "N.Y", "N.Z", "P.Z", "Z", "mask.A"}) {
@@ -156,7 +160,8 @@ TEST(CliDecompose, GeometryReuseSolvesOnlyLightingAndAlbedo)
         ASSERT_TRUE(ca && cb) << ch;
         EXPECT_TRUE(std::equal(ca->data(), ca->data() + ca->size(), cb->data())) << ch;
     }
-    EXPECT_EQ(a.metadata().get_floats("facerelight:camera"), b.metadata().get_floats("facerelight:camera"));
+    EXPECT_EQ(a.metadata().get_floats("facerelight:camera"),
+              b.metadata().get_floats("facerelight:camera"));
     // The new photo is half as bright: albedo x shading on the face follows it.
     auto face_mean = [](const Image& im) {
         const auto L = aov::face_layers(im, 1, aov::kAlbedo | aov::kShading | aov::kMask);
@@ -170,8 +175,10 @@ TEST(CliDecompose, GeometryReuseSolvesOnlyLightingAndAlbedo)
     };
     EXPECT_NEAR(face_mean(b) / face_mean(a), 0.5, 0.05);
     // Geometry of another size is refused.
-    ASSERT_EQ(run_program({"oiiotool", img, "--resize", "50%", "-o", dir + "/small.png"}).status, 0);
-    const auto bad = run_host({dir + "/small.png", "--decompose:geometry=" + dir + "/a.exr", "-o", dir + "/c.exr"});
+    ASSERT_EQ(run_program({"oiiotool", img, "--resize", "50%", "-o", dir + "/small.png"}).status,
+              0);
+    const auto bad = run_host(
+        {dir + "/small.png", "--decompose:geometry=" + dir + "/a.exr", "-o", dir + "/c.exr"});
     EXPECT_NE(bad.status, 0);
     EXPECT_EQ(line_count(bad.err), 1);
 }

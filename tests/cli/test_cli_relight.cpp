@@ -75,11 +75,13 @@ TEST_F(CliRelight, EveryStyleRelightsTheFaceAndLeavesThePlate)
     std::istringstream in(list.out);
     std::string line;
     while (std::getline(in, line)) styles.push_back(line.substr(0, line.find(' ')));
-    for (const char* want : {"under", "rembrandt", "loop", "butterfly", "split", "rim", "clamshell", "broad", "short"})
+    for (const char* want :
+         {"under", "rembrandt", "loop", "butterfly", "split", "rim", "clamshell", "broad", "short"})
         EXPECT_NE(std::find(styles.begin(), styles.end(), want), styles.end()) << want;
     std::vector<std::string> args;  // one process relights with every style
     for (const auto& style : styles)
-        args.insert(args.end(), {s_aov, "--relight", style, "-o", s_dir + "/relit_" + style + ".exr"});
+        args.insert(args.end(),
+                    {s_aov, "--relight", style, "-o", s_dir + "/relit_" + style + ".exr"});
     const auto r = run_host(args);
     ASSERT_EQ(r.status, 0) << r.err;
     for (const auto& style : styles) {
@@ -129,7 +131,7 @@ TEST_F(CliRelight, ScenePlansOnlyTheEffectsItAsksFor)
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("shadow"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("specular"), std::string::npos) << r.out;
-    for (std::istringstream in(r.out); ;) {
+    for (std::istringstream in(r.out);;) {
         std::string line;
         if (!std::getline(in, line)) break;
         EXPECT_EQ(line.rfind("pass ", 0), 0u) << line;
@@ -155,7 +157,8 @@ TEST_F(CliRelight, RelightFromAndEnvironmentMaps)
                            "float", "-o", s_dir + "/white.exr"})
                   .status,
               0);
-    r = run_host({s_aov, "--relight-env:rotate=90", s_dir + "/white.exr", "-o", s_dir + "/env.exr"});
+    r = run_host(
+        {s_aov, "--relight-env:rotate=90", s_dir + "/white.exr", "-o", s_dir + "/env.exr"});
     ASSERT_EQ(r.status, 0) << r.err;
     const Image env = read_image(s_dir + "/env.exr");
     const auto L = aov::face_layers(env, 1, aov::kShading | aov::kMask);
@@ -180,9 +183,9 @@ TEST_F(CliRelight, AcesWorkingSpaceEndToEnd)
     // little (shading is per channel, DESIGN §4): measured and bounded here.
     const std::string rec = s_dir + "/rec.exr", aces = s_dir + "/aces.exr";
     ASSERT_EQ(run_host({s_aov, "--relight", "rembrandt", "-o", rec}).status, 0);
-    const auto r = run_host({s_aov, "--colorconvert", "Linear Rec.709 (sRGB)", "ACEScg",
-                             "--relight", "rembrandt", "--colorconvert", "ACEScg",
-                             "Linear Rec.709 (sRGB)", "-o", aces});
+    const auto r =
+        run_host({s_aov, "--colorconvert", "Linear Rec.709 (sRGB)", "ACEScg", "--relight",
+                  "rembrandt", "--colorconvert", "ACEScg", "Linear Rec.709 (sRGB)", "-o", aces});
     ASSERT_EQ(r.status, 0) << r.err;
     const Image x = read_image(rec), y = read_image(aces);
     const auto m = aov::face_layers(x, 1, aov::kMask).mask;
@@ -195,7 +198,9 @@ TEST_F(CliRelight, AcesWorkingSpaceEndToEnd)
                 n += 1;
             }
     const double rel = diff / std::max(level, 1e-9);
-    std::printf("[ measured ] ACEScg vs Linear Rec.709 relight on the face: mean |diff| / mean = %.4f\n", rel);
+    std::printf(
+        "[ measured ] ACEScg vs Linear Rec.709 relight on the face: mean |diff| / mean = %.4f\n",
+        rel);
     EXPECT_GT(rel, 0.0);
     EXPECT_LT(rel, 0.05);
     EXPECT_EQ(y.metadata().get_string("facerelight:workingSpace"), "Linear Rec.709 (sRGB)");
@@ -228,6 +233,7 @@ TEST(CliRelightPlugins, NoRelightPluginLinksDlib)
         ++seen;
     }
     EXPECT_GE(seen, 4);
-    const auto core = run_program({"ldd", (fs::path(FACERELIGHT_BINARY_DIR) / "lib/libfacerelight_core.so").string()});
+    const auto core = run_program(
+        {"ldd", (fs::path(FACERELIGHT_BINARY_DIR) / "lib/libfacerelight_core.so").string()});
     EXPECT_EQ(core.out.find("dlib"), std::string::npos);
 }

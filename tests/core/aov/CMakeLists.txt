@@ -1,1 +1,2 @@
-# tests of facerelight::core — aov (sources are added to test_core)
+# tests of facerelight::core — aov
+target_sources(test_core PRIVATE test_aov.cpp)
