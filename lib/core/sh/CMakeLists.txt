@@ -5,6 +5,7 @@ target_sources(facerelight_core PRIVATE
   sh_convert_deep3d.cpp
   sh_convert_dpr.cpp
   sh_convert_order1.cpp
+  sh_convert_sfsnet.cpp
   sh_directional.cpp
   sh_from_radiance.cpp
   sh_project_latlong.cpp

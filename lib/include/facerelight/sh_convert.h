@@ -36,6 +36,19 @@
 // (x right, y up, z towards the camera at z = 10) rotated by the pose; to_image's y grows up and
 // its x right, so the frame is ours. Their texture and photo are sRGB-encoded values in [0, 1].
 //
+// ---- SfSNet (Sengupta, Kanazawa, Castillo, Jacobs 2018, "SfSNet: Learning Shape, Reflectance
+// and Illuminance of Faces in the Wild") ----
+// Followed: senguptaumd/SfSNet functions/normal_harmonics.m with lambertian_attenuation(3) =
+// π·[1, 2/3, 1/4] (create_shading_recon.m; spherical_harmonics.py mode 'sfsnet' is the same):
+//   order 1, Z, X, Y, 2Z²−X²−Y², XZ, YZ, X²−Y², XY; constants π/√(4π), (2π/3)·√(3/(4π)),
+//   (π/4)·½√(5/(4π)), (π/4)·3√(5/(12π)) (XZ, YZ, XY), (π/4)·3√(5/(48π)) (X²−Y²); rows R, G, B
+//   of `fc_light` (27 floats), shading per channel = H(normal)·row.
+// Frame: spherical_harmonics.py get_sphere_normals renders a light with X = the image ROW offset
+// (down), Y = the COLUMN offset (right), Z towards the viewer. In our frame:
+//   X_sfs = −y,  Y_sfs = x,  Z_sfs = z.
+// Band 1 and 2 constants equal ours; band 0 includes π (SfSNet k=0 of 1 is our k=0 of π). Its
+// pixels (and so its lights) are sRGB-encoded values in [0, 1].
+//
 // ---- Order 1 (12 floats) ----
 // 4 coefficients per channel: our k = 0..3 (1, z, y, x terms of DESIGN §4), stored R0..R3,
 // G0..G3, B0..B3. To order 1 drops band 2, which is the L2-best order-1 approximation over the
@@ -84,6 +97,13 @@ enum class Deep3dGamma {
 FACERELIGHT_API ShLight sh_from_deep3d(const std::array<float, 27>& gamma, Deep3dGamma kind);
 /// Our basis → Deep3DFaceRecon `gamma`.
 FACERELIGHT_API std::array<float, 27> sh_to_deep3d(const ShLight& light, Deep3dGamma kind);
+
+// ---- SfSNet ----
+
+/// SfSNet `fc_light` (27 floats: rows R, G, B in SfSNet's order and frame) → our basis.
+FACERELIGHT_API ShLight sh_from_sfsnet(const std::array<float, 27>& sfsnet);
+/// Our basis → SfSNet's 27 floats.
+FACERELIGHT_API std::array<float, 27> sh_to_sfsnet(const ShLight& light);
 
 // ---- Order 1 ----
 

@@ -89,6 +89,63 @@ TEST(ShConvertDpr, RgbRowsAndRoundTrip)
     for (std::size_t i = 0; i < 27; ++i) EXPECT_NEAR(again.c[i], any.c[i], 1e-6f);
 }
 
+// ---- SfSNet (normal_harmonics.m; frame X_sfs = −y (down), Y_sfs = x (right), Z_sfs = z) ----
+//
+// Constants with att = π·[1, 2/3, 1/4]:
+//   s0 = π/√(4π) = 0.886227 (k = 0);  s1 = (2π/3)√(3/(4π)) = 1.023327 (k = 1, 2, 3: Z, X, Y)
+//   s2 = (π/4)·½√(5/(4π)) = 0.247708 (k = 4: 2Z² − X² − Y²)
+//   s3 = (π/4)·3√(5/(12π)) = 0.858086 (k = 5, 6, 8: XZ, YZ, XY)
+//   s4 = (π/4)·3√(5/(48π)) = 0.429043 (k = 7: X² − Y²)
+// Light L = [0.9, 0.2, 0.5, −0.3, 0.1, −0.15, 0.25, 0.05, −0.2] on all three rows.
+TEST(ShConvertSfsnet, HandWorkedShading)
+{
+    const std::array<float, 9> row = {0.9f, 0.2f, 0.5f, -0.3f, 0.1f, -0.15f, 0.25f, 0.05f, -0.2f};
+    std::array<float, 27> rows{};
+    for (std::size_t c = 0; c < 3; ++c)
+        for (std::size_t k = 0; k < 9; ++k) rows[c * 9 + k] = row[k];
+    const ShLight light = sh_from_sfsnet(rows);
+    const Probe probes[] = {
+        // front n = (0,0,1): (X,Y,Z) = (0,0,1): 0.9·s0 + 0.2·s1 + 0.1·s2·2
+        //   = 0.797604 + 0.204665 + 0.049542 = 1.051811
+        {0, 0, 1, 1.051811f},
+        // up n = (0,1,0): (X,Y,Z) = (−1,0,0): 0.797604 − 0.5·s1 − 0.1·s2 + 0.05·s4
+        //   = 0.797604 − 0.511663 − 0.024771 + 0.021452 = 0.282622
+        {0, 1, 0, 0.282622f},
+        // right n = (1,0,0): (X,Y,Z) = (0,1,0): 0.797604 − 0.3·s1 − 0.1·s2 − 0.05·s4
+        //   = 0.797604 − 0.306998 − 0.024771 − 0.021452 = 0.444383
+        {1, 0, 0, 0.444383f},
+        // n = (0.6,0,0.8): (X,Y,Z) = (0,0.6,0.8): 0.797604 + 0.2·s1·0.8 − 0.3·s1·0.6
+        //   + 0.1·s2·0.92 + 0.25·s3·0.48 + 0.05·s4·(−0.36)
+        //   = 0.797604 + 0.163732 − 0.184199 + 0.022789 + 0.102970 − 0.007723 = 0.895174
+        {0.6f, 0, 0.8f, 0.895174f},
+        // n = (0,0.6,0.8): (X,Y,Z) = (−0.6,0,0.8): 0.797604 + 0.163732 − 0.5·s1·0.6
+        //   + 0.022789 − 0.15·s3·(−0.48) + 0.05·s4·0.36
+        //   = 0.797604 + 0.163732 − 0.306998 + 0.022789 + 0.061782 + 0.007723 = 0.746633
+        {0, 0.6f, 0.8f, 0.746633f},
+        // n = (0.6,0.8,0): (X,Y,Z) = (−0.8,0.6,0): 0.797604 − 0.5·s1·0.8 − 0.3·s1·0.6
+        //   + 0.1·s2·(−1) + 0.05·s4·0.28 − 0.2·s3·(−0.48)
+        //   = 0.797604 − 0.409331 − 0.184199 − 0.024771 + 0.006007 + 0.082376 = 0.267687
+        {0.6f, 0.8f, 0, 0.267687f},
+    };
+    for (const Probe& p : probes)
+        for (int c = 0; c < 3; ++c) expect_shading(light, c, p);
+    // SfSNet k = 0 of 1 is our k = 0 of π; its X points down, so its k = 2 is minus our y term.
+    std::array<float, 27> dc{};
+    dc[0] = 1;
+    EXPECT_NEAR(sh_from_sfsnet(dc).at(0, 0), 3.14159265f, 1e-6f);
+    std::array<float, 27> down{};
+    down[2] = 1;
+    EXPECT_NEAR(sh_from_sfsnet(down).at(0, 2), -1.0f, 1e-6f);
+}
+
+TEST(ShConvertSfsnet, RoundTrip)
+{
+    ShLight any;
+    for (std::size_t i = 0; i < 27; ++i) any.c[i] = 0.05f * float(int(i % 9) - 4) + 0.01f * i;
+    const ShLight again = sh_from_sfsnet(sh_to_sfsnet(any));
+    for (std::size_t i = 0; i < 27; ++i) EXPECT_NEAR(again.c[i], any.c[i], 1e-6f);
+}
+
 // ---- Deep3DFaceRecon (models/bfm.py; frame = ours) ----
 //
 // a·c: e0 = π/√(4π) = √π/2 = 0.886227; e1 = (2π/√3)(√3/√(4π)) = √π = 1.772454;
