@@ -73,7 +73,7 @@ fi
 echo "setup.sh: building in $build, installing to $prefix"
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
   -DCMAKE_INSTALL_PREFIX="$prefix" >/dev/null
-cmake --build "$build" -j "$(nproc)"
+cmake --build "$build" -j "${FACERELIGHT_JOBS:-$(nproc)}"
 cmake --install "$build" >/dev/null
 
 # The Surrey Face Model is not ours to ship (non-commercial licence): it is found at run time.
