@@ -2,9 +2,11 @@
 # Sets up facerelight on Debian 12: installs the Debian packages it needs, configures, builds and
 # installs it, and fetches the demo portrait. Idempotent: a second run only rebuilds what changed.
 #
-#   scripts/setup.sh [--prefix DIR] [--build-dir DIR] [--no-apt] [--debug]
+#   scripts/setup.sh [--prefix DIR] [--build-dir DIR] [--no-apt] [--debug] [--test-tools]
 #
 # Defaults: prefix /usr/local when run as root, else ~/.local; build folder ./build.
+# --test-tools also installs what the tests use beyond the build: a real Slurm (slurm-wlm,
+# munge) for the farm test, clang with its fuzzer and sanitizer runtimes, heaptrack.
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -12,13 +14,15 @@ prefix=""
 build="$here/build"
 apt=1
 build_type=Release
+test_tools=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --prefix) prefix=$2; shift 2 ;;
     --build-dir) build=$2; shift 2 ;;
     --no-apt) apt=0; shift ;;
     --debug) build_type=Debug; shift ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    --test-tools) test_tools=1; shift ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -34,6 +38,9 @@ packages=(cmake g++ ninja-build pkg-config
   libdlib-dev libdlib-data libblas-dev liblapack-dev
   libopencv-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
   python3-openimageio python3-numpy gnuplot-nox hyperfine fonts-dejavu-core)
+if [ "$test_tools" = 1 ]; then
+  packages+=(slurm-wlm munge clang libclang-rt-14-dev heaptrack)
+fi
 if [ "$apt" = 1 ]; then
   missing=()
   for p in "${packages[@]}"; do

@@ -13,7 +13,7 @@ for ((i = 0; i < ${#args[@]}; i++)); do
   [ "${args[$i]}" = --build-dir ] && build=${args[$((i + 1))]}
 done
 
-"$here/scripts/setup.sh" "$@"
+"$here/scripts/setup.sh" --test-tools "$@"
 
 # With ../shared beside the tree (always in CI), data tests must run, not skip.
 if [ -d "$here/../shared" ]; then export FACERELIGHT_REQUIRE_SHARED=1; fi
