@@ -1,6 +1,7 @@
 // Writing styles: from an estimated SH lighting (--savestyle) or any Style, as JSON.
 #include <facerelight/error.h>
 #include <facerelight/lighting.h>
+#include <facerelight/paths.h>
 
 #include <nlohmann/json.hpp>
 
@@ -9,7 +10,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -129,28 +129,7 @@ void save_style(const std::string& path, const Style& style)
         throw Error("cannot save style to " + path + ": the name must be one word, got '" +
                     style.name + "'");
     const std::string text = style_to_json(style);
-    const fs::path dst(path);
-    const fs::path dir = dst.has_parent_path() ? dst.parent_path() : fs::path(".");
-    const fs::path tmp = dir / ("." + dst.filename().string() + ".tmp");
-    {
-        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-        if (!f) throw Error("cannot write " + path + ": cannot create a file in " + dir.string());
-        f << text;
-        f.flush();
-        if (!f) {
-            f.close();
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw Error("cannot write " + path + ": write failed");
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, dst, ec);
-    if (ec) {
-        std::error_code ec2;
-        fs::remove(tmp, ec2);
-        throw Error("cannot write " + path + ": " + ec.message());
-    }
+    write_text_file(path, text);
 }
 
 }  // namespace facerelight

@@ -1,2 +1,3 @@
 # facerelight::core — util: the error type, version, the threading helper, data-file lookup.
-target_sources(facerelight_core PRIVATE error.cpp version.cpp parallel.cpp paths.cpp)
+target_sources(facerelight_core PRIVATE error.cpp version.cpp parallel.cpp paths.cpp
+  write_text_file.cpp)

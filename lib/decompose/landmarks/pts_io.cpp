@@ -1,8 +1,7 @@
 // iBUG .pts landmark files: strict reading and atomic writing (DESIGN §4: 1-based by default).
 #include <facerelight/error.h>
 #include <facerelight/landmarks.h>
-
-#include <unistd.h>
+#include <facerelight/paths.h>
 
 #include <cerrno>
 #include <charconv>
@@ -198,28 +197,7 @@ void write_pts(const std::string& path, const Landmarks& points, int base)
     }
     text += "}\n";
 
-    const fs::path dest(path);
-    const fs::path dir = dest.has_parent_path() ? dest.parent_path() : fs::path(".");
-    const fs::path tmp =
-        dir / ("." + dest.filename().string() + ".tmp" + std::to_string(::getpid()));
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw Error("cannot write " + path + ": " + std::strerror(errno));
-        out << text;
-        out.close();
-        if (!out) {
-            std::error_code rm;
-            fs::remove(tmp, rm);
-            throw Error("cannot write " + path + ": write error");
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, dest, ec);
-    if (ec) {
-        std::error_code rm;
-        fs::remove(tmp, rm);
-        throw Error("cannot write " + path + ": " + ec.message());
-    }
+    write_text_file(path, text);
 }
 
 }  // namespace facerelight

@@ -30,6 +30,9 @@ FACERELIGHT_API std::vector<std::string> model_search_dirs();
 /// The 68-point landmark model after an explicit --landmark-model: $FACERELIGHT_LANDMARK_MODEL,
 /// then Debian's /usr/share/dlib/shape_predictor_68_face_landmarks.dat. "" if none exists.
 FACERELIGHT_API std::string default_landmark_model();
+/// Writes `text` to `path` atomically: a temporary file in the destination folder, renamed over
+/// `path` on success. On failure it throws Error naming `path` and leaves nothing behind.
+FACERELIGHT_API void write_text_file(const std::string& path, const std::string& text);
 /// True when libfacerelight_core is loaded from its build tree.
 FACERELIGHT_API bool running_from_build_tree();
 
