@@ -16,3 +16,6 @@ target_link_libraries(bench_relight PRIVATE facerelight_core benchmark::benchmar
 
 # yale_eval: the Extended Yale B protocol of shared/docs/REFERENCE_FIGURES.md.
 add_subdirectory(yale)
+
+# refine_eval: the geometry refinement on Extended Yale B with the real pipeline, and its cost.
+add_subdirectory(refine)

@@ -44,6 +44,10 @@ DecomposeOptions parse_options(CommandContext& ctx)
                         : up == "always" ? UpsamplePolicy::Always
                                          : UpsamplePolicy::IfNoFace;
     d.coverage_samples = o.get_int("samples", 4, 1, 8);
+    d.refine = o.get_bool("refine", false);
+    d.refine_options.iterations =
+        o.get_int("refine-iterations", d.refine_options.iterations, 1, 100);
+    d.refine_options.solve_size = o.get_int("refine-size", d.refine_options.solve_size, 0, 8192);
     return d;
 }
 
@@ -99,10 +103,17 @@ void register_decompose(CommandRegistry& reg)
          "finer detection passes: auto (only if no face), never, always",
          {"auto", "never", "always"}},
         {"samples", "4", "matte anti-aliasing: N x N coverage samples per pixel", {}},
+        {"refine",
+         "0",
+         "refine the fitted geometry from the image's shading (shape from shading)",
+         {"0", "1"}},
+        {"refine-iterations", "3", "refine: rounds of lighting, albedo and depth", {}},
+        {"refine-size", "160", "refine: solve-grid size of the face (cells; 0: full res)", {}},
     };
     s.examples = {
         "facerelight portrait.jpg --decompose -o face.exr",
         "facerelight portrait.jpg --decompose:albedo=thesis:landmarks=face.pts -o face.exr",
+        "facerelight portrait.jpg --decompose:refine=1 -o face.exr",
         "facerelight frame2.jpg --decompose:geometry=face.exr -o frame2.exr"};
     reg.add<&run_decompose>(std::move(s));
 }

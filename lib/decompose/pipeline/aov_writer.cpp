@@ -1,4 +1,5 @@
 #include "aov_writer.h"
+#include "refine/refine_json.h"
 
 #include <facerelight/aov.h>
 #include <facerelight/color.h>
@@ -136,6 +137,13 @@ void write_face(Image& out, int face, const PhotoPlanes& planes, RasterResult&& 
     out.add_channel(aov::channel(face, "Z", ""), PixelType::Float, std::move(raster.depth));
     out.add_channel(aov::channel(face, "mask", "A"), PixelType::Half, std::move(raster.mask));
 
+    RefineResult refined;
+    if (options.refine) {
+        const auto t = Clock::now();
+        refined = refine_aov(out, face, options.refine_options, fit.camera.scale);
+        times.refine = ms_since(t);
+    }
+
     const auto t = Clock::now();
     const AlbedoResult r = solve_face(out, face, planes, options);
     times.solve = ms_since(t);
@@ -162,6 +170,10 @@ void write_face(Image& out, int face, const PhotoPlanes& planes, RasterResult&& 
                        {"fit", times.fit},
                        {"raster", times.raster},
                        {"solve", times.solve}};
+    if (options.refine) {
+        j["timings_ms"]["refine"] = times.refine;
+        j["refine"] = refine_json(refined, options.refine_options);
+    }
     j["albedo"] = albedo_json(r, options);
     j["landmarks_source"] = options.landmarks_file.empty() ? "dlib" : options.landmarks_file;
     md.set_string(aov::attribute(face, "fit"), j.dump());

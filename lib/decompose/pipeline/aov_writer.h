@@ -23,7 +23,7 @@ struct StageTimes {
 /// Times of one face's stages (ms).
 struct FaceStageTimes {
     StageTimes shared;
-    double fit = 0, raster = 0, solve = 0;
+    double fit = 0, raster = 0, refine = 0, solve = 0;
 };
 
 PhotoPlanes photo_planes(const Image& photo);

@@ -6,6 +6,8 @@
 //   landmarks  68 landmarks at full resolution
 //   fit        Surrey Face Model: camera, identity, expression, contours (fit.h)
 //   raster     normals, position, depth and matte at full resolution (rasterize.h)
+//   refine     only with DecomposeOptions::refine: shape from shading on the fitted geometry
+//              (refine.h); its parameters and statistics go into facerelight:fit's "refine"
 //   solve      SH lighting + albedo + confidence (albedo.h: the thesis's Algorithm 1, or the
 //              measured default)
 // The photo must already be in the working scene-linear space (the host converts inputs);
@@ -19,6 +21,7 @@
 #include <facerelight/fit.h>
 #include <facerelight/image.h>
 #include <facerelight/landmarks.h>
+#include <facerelight/refine.h>
 
 #include <memory>
 #include <string>
@@ -41,6 +44,10 @@ struct DecomposeOptions {
     DetectOptions detect;
     FitOptions fit;
     AlbedoOptions albedo;
+    /// Refine the fitted N, P and Z from the image's shading before the final lighting and albedo
+    /// solve (refine.h; `--decompose:refine=1`).
+    bool refine = false;
+    RefineOptions refine_options;
     /// Coverage sub-samples per pixel side for the matte's anti-aliased edge.
     int coverage_samples = 4;
 };
