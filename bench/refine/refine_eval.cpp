@@ -183,8 +183,8 @@ std::vector<Variant> sweep_variants()
         x.options.fidelity *= f;
         v.push_back(x);
     }
-    for (float sg : {0.04f, 0.16f}) {
-        Variant x{"albedo sigma " + std::to_string(sg).substr(0, 4), true, {}};
+    for (float sg : {0.015f, 0.08f}) {
+        Variant x{"albedo sigma " + std::to_string(sg).substr(0, 5), true, {}};
         x.options.albedo_sigma = sg;
         v.push_back(x);
     }
@@ -195,6 +195,12 @@ std::vector<Variant> sweep_variants()
         Variant y{"no albedo-edge weight", true, {}};
         y.options.edge_scale = 0;
         v.push_back(y);
+        Variant z{"robust floor 0.05", true, {}};
+        z.options.robust_floor = 0.05f;
+        v.push_back(z);
+        Variant c{"no confidence weight", true, {}};
+        c.options.confidence_power = 0;
+        v.push_back(c);
     }
     return v;
 }
@@ -222,6 +228,8 @@ void set_option(RefineOptions& o, const std::string& kv)
         o.albedo_sigma = float(v);
     else if (k == "robust_scale")
         o.robust_scale = float(v);
+    else if (k == "robust_floor")
+        o.robust_floor = float(v);
     else if (k == "edge_scale")
         o.edge_scale = float(v);
     else if (k == "confidence_power")

@@ -68,12 +68,12 @@ struct RefineOptions {
     /// λ_s: curvature of the change (bi-Laplacian), in face-size units.
     float smoothness = 2e-4f;
     /// λ_0: pull toward the fitted height, in face-size units.
-    float fidelity = 20.0f;
+    float fidelity = 2.0f;
     /// Levenberg–Marquardt damping of each step on the change of the cells' slopes, relative to
     /// the data term's mean curvature per unit slope.
     float damping = 0.05f;
     /// σ of the smooth albedo, as a fraction of the face size (sqrt of the matte's area).
-    float albedo_sigma = 0.08f;
+    float albedo_sigma = 0.03f;
     /// Cauchy scale of the robust weight on r = log(I / ρ·s), in robust standard deviations of r
     /// (1.4826 × its median absolute deviation over the weighted cells); 0 disables.
     float robust_scale = 2.5f;

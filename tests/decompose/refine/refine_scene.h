@@ -37,12 +37,13 @@ struct HeightScene {
 };
 
 /// Ellipsoid of semi-axes (a, b) px and depth c px centred in the image; mask where
-/// (x/a)² + (y/b)² < 0.85. `feature(x, y)` (pixel coordinates) adds height to the TRUE surface
-/// only; `albedo(x, y, c)` gives the albedo of channel c. Normals from analytic central
-/// differences of the height (step 1e-2 px): n = normalize(−∂h/∂x, ∂h/∂y, 1), image y down.
+/// (x/a)² + (y/b)² < extent (0.85: normals down to ~70° from the viewer; 0.98: ~81°, grazing).
+/// `feature(x, y)` (pixel coordinates) adds height to the TRUE surface only; `albedo(x, y, c)`
+/// gives the albedo of channel c. Normals from analytic central differences of the height (step
+/// 1e-2 px): n = normalize(−∂h/∂x, ∂h/∂y, 1), image y down.
 inline HeightScene make_height_scene(const std::function<double(double, double)>& feature,
                                      const std::function<double(double, double, int)>& albedo,
-                                     const ShLight& light, int size = 160)
+                                     const ShLight& light, int size = 160, double extent = 0.85)
 {
     HeightScene s;
     s.width = s.height = size;
@@ -79,7 +80,7 @@ inline HeightScene make_height_scene(const std::function<double(double, double)>
         for (int x = 0; x < size; ++x) {
             const std::size_t i = std::size_t(y) * size + x;
             const double u = (x - cx) / a, v = (y - cy) / b;
-            if (u * u + v * v >= 0.85) continue;
+            if (u * u + v * v >= extent) continue;
             s.mask[i] = 1.0f;
             float nr[3], nt[3];
             normal(ref, x, y, nr);

@@ -92,9 +92,10 @@ TEST(RefineGeometry, RecoversANoseTheFitLacks)
     const double after = test::mean_angle(r.n, s.true_n, s.mask);
     EXPECT_GT(before, 1.5);  // the fit really lacks the nose
     EXPECT_LT(after, 0.9 * before) << "before " << before << "°, after " << after << "°";
-    // The nose tip rises toward its true height (5.1 px) and the residual falls.
+    // The nose tip rises toward its true height (5.1 px; the local albedo of σ = 0.03 × face
+    // size takes part of its shading) and the residual falls.
     const std::size_t tip = std::size_t(0.5 * (size - 1) + 0.05 * size) * size + (size - 1) / 2;
-    EXPECT_GT(r.h[tip] - s.ref_h[tip], 0.3 * 0.4 * 0.08 * size);
+    EXPECT_GT(r.h[tip] - s.ref_h[tip], 0.2 * 0.4 * 0.08 * size);
     EXPECT_LT(r.result.residual_after, 0.5 * r.result.residual_before);
     EXPECT_EQ(r.result.iterations, RefineOptions{}.iterations);
     EXPECT_TRUE(r.result.warning.empty()) << r.result.warning;
@@ -169,6 +170,37 @@ TEST(RefineGeometry, NoSpikesAtTheMatteEdgeOrInDarkPixels)
     EXPECT_LT(dark, 10.0);
     EXPECT_NEAR(r.result.edge_normal_change_deg, edge, 1.0);
     EXPECT_NEAR(r.result.dark_normal_change_deg, dark, 0.5);
+}
+
+TEST(RefineGeometry, GrazingSilhouetteStaysFiniteFacingAndHeld)
+{
+    // The matte reaches normals ~81° from the viewer (a turned face's far cheek): there the
+    // shading changes fastest with the slope and the data are least reliable.
+    const int size = 160;
+    const HeightScene s =
+        make_height_scene([&](double x, double y) { return 0.4 * nose(x, y, size); },
+                          constant_albedo, test::test_light(), size, 0.98);
+    double min_nz = 1;
+    for (std::size_t i = 0; i < s.count(); ++i)
+        if (s.mask[i] > 0) min_nz = std::min(min_nz, double(s.ref_n[2][i]));
+    ASSERT_LT(min_nz, 0.2);  // the scene really is grazing
+    const Refined r = run(s);
+    const std::vector<float> dist = edge_distance(s);
+    double edge = 0, worst_len = 0, worst_nz = 1;
+    for (std::size_t i = 0; i < s.count(); ++i) {
+        if (s.mask[i] <= 0.0f) continue;
+        ASSERT_TRUE(std::isfinite(r.h[i]) && std::isfinite(r.z[i]));
+        const double len = std::sqrt(double(r.n[0][i]) * r.n[0][i] + double(r.n[1][i]) * r.n[1][i] +
+                                     double(r.n[2][i]) * r.n[2][i]);
+        worst_len = std::max(worst_len, std::abs(len - 1.0));
+        worst_nz = std::min(worst_nz, double(r.n[2][i]));
+        if (dist[i] <= 3.0f) edge = std::max(edge, angle_deg(r.n, s.ref_n, i));
+    }
+    EXPECT_LT(worst_len, 1e-5);
+    EXPECT_GT(worst_nz, 0.0);  // still facing the camera (aovcheck's "facing")
+    EXPECT_LT(edge, 30.0);
+    EXPECT_LE(r.result.max_change_mm, RefineOptions{}.max_change_mm);
+    EXPECT_LT(test::mean_angle(r.n, s.true_n, s.mask), test::mean_angle(s.ref_n, s.true_n, s.mask));
 }
 
 TEST(RefineGeometry, NormalsAreTheSlopesOfTheRefinedDepth)
