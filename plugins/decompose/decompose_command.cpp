@@ -108,7 +108,7 @@ void register_decompose(CommandRegistry& reg)
          "refine the fitted geometry from the image's shading (shape from shading)",
          {"0", "1"}},
         {"refine-iterations", "3", "refine: rounds of lighting, albedo and depth", {}},
-        {"refine-size", "160", "refine: solve-grid size of the face (cells; 0: full res)", {}},
+        {"refine-size", "80", "refine: solve-grid size of the face (cells; 0: full res)", {}},
     };
     s.examples = {
         "facerelight portrait.jpg --decompose -o face.exr",

@@ -64,7 +64,7 @@ struct RefineOptions {
     int depth_steps = 1;
     /// The longer side of the face's bounding box on the solve grid, in grid cells: the grid step
     /// is max(1, round(longer side in px / solve_size)) pixels. 0 = full resolution.
-    int solve_size = 160;
+    int solve_size = 80;
     /// λ_s: curvature of the change (bi-Laplacian), in face-size units.
     float smoothness = 2e-4f;
     /// λ_0: pull toward the fitted height, in face-size units.

@@ -88,7 +88,9 @@ TEST(RefineGeometry, RecoversANoseTheFitLacks)
         make_height_scene([&](double x, double y) { return 0.4 * nose(x, y, size); },
                           constant_albedo, test::test_light(), size);
     const double before = test::mean_angle(s.ref_n, s.true_n, s.mask);
-    const Refined r = run(s);
+    RefineOptions o;
+    o.solve_size = 0;  // full resolution (the coarse grid has its own test)
+    const Refined r = run(s, o);
     const double after = test::mean_angle(r.n, s.true_n, s.mask);
     EXPECT_GT(before, 1.5);  // the fit really lacks the nose
     EXPECT_LT(after, 0.9 * before) << "before " << before << "°, after " << after << "°";
