@@ -167,8 +167,9 @@ struct RefineResult {
 };
 
 /// Refines the fitted geometry of one face from its image (see the top of this file). Throws
-/// Error on missing inputs, sizes ≤ 0, scale ≤ 0 or options out of range. A face too small or too
-/// poorly lit to refine is copied unchanged (with `warning` set).
+/// Error on missing inputs, sizes ≤ 0, scale ≤ 0 or options out of range. A face too small (fewer
+/// than 256 face cells on the solve grid, about 18 × 18) or too dark to refine is left exactly
+/// as fitted (with `warning` set).
 FACERELIGHT_API RefineResult refine_geometry(const RefineOutputs& dst, const RefineInputs& src,
                                              const RefineOptions& options = {});
 

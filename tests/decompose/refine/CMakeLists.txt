@@ -1,3 +1,5 @@
-#tests of facerelight::decompose — refine(sources are added to test_decompose).The Yale data
-#test shares the protocol code of bench / yale(added by tests / decompose / albedo).
-target_sources(test_decompose PRIVATE test_refine_geometry.cpp)
+# tests of facerelight::decompose — refine (sources are added to test_decompose): synthetic
+# heightfields with known truth, and the pipeline end to end on a shared portrait.
+target_sources(test_decompose PRIVATE
+  test_refine_geometry.cpp
+  test_refine_pipeline.cpp)

@@ -174,6 +174,30 @@ TEST(RefineGeometry, NoSpikesAtTheMatteEdgeOrInDarkPixels)
     EXPECT_NEAR(r.result.dark_normal_change_deg, dark, 0.5);
 }
 
+TEST(RefineGeometry, DeepShadowOverHalfTheFaceIsLeftToTheFit)
+{
+    // The left half of the face is in black shadow (I = 0): no data there, so the change must
+    // come from the smoothness term alone and stay small and finite; the lit half still refines.
+    const int size = 160;
+    auto albedo = [&](double x, double, int) { return x < 0.45 * size ? 0.0 : 0.6; };
+    const HeightScene s =
+        make_height_scene([&](double x, double y) { return 0.4 * nose(x, y, size); }, albedo,
+                          test::test_light(), size);
+    const Refined r = run(s);
+    EXPECT_TRUE(r.result.warning.empty()) << r.result.warning;
+    double dark = 0;
+    for (std::size_t i = 0; i < s.count(); ++i) {
+        if (s.mask[i] <= 0.0f) continue;
+        ASSERT_TRUE(std::isfinite(r.h[i]) && std::isfinite(r.n[0][i]) && std::isfinite(r.n[2][i]));
+        const double x = double(i % std::size_t(size));
+        if (x < 0.4 * size) dark = std::max(dark, angle_deg(r.n, s.ref_n, i));
+    }
+    EXPECT_LT(dark, 5.0);
+    // Dark pixels next to the shadow's edge (which cuts the nose) follow the lit side's change.
+    EXPECT_LT(r.result.dark_normal_change_deg, 10.0);
+    EXPECT_LE(r.result.max_change_mm, RefineOptions{}.max_change_mm);
+}
+
 TEST(RefineGeometry, GrazingSilhouetteStaysFiniteFacingAndHeld)
 {
     // The matte reaches normals ~81° from the viewer (a turned face's far cheek): there the
