@@ -16,3 +16,6 @@ target_link_libraries(bench_relight PRIVATE facerelight_core benchmark::benchmar
 
 # yale_eval: the Extended Yale B protocol of shared/docs/REFERENCE_FIGURES.md.
 add_subdirectory(yale)
+
+# accuracy_sweep, synth_faces: what accuracy costs in time (scripts/accuracy.sh).
+add_subdirectory(accuracy)

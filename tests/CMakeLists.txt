@@ -29,6 +29,7 @@ endforeach()
 foreach(dir landmarks model fit render albedo pipeline)
   add_subdirectory(decompose/${dir})
 endforeach()
+add_subdirectory(bench)
 add_subdirectory(plugins)
 add_subdirectory(cli)
 

@@ -1,5 +1,7 @@
 // yale_eval: accuracy and cost of the albedo + lighting methods on Extended Yale B with
-// photometric-stereo normals (protocol: docs/REFERENCE_FIGURES.md, yale_protocol.h).
+// photometric-stereo normals (protocol: docs/REFERENCE_FIGURES.md, yale_protocol.h): the albedo
+// solver alone, on exact geometry. The same protocol through the whole pipeline (fitted geometry,
+// relight()) is yale_pipeline.h, run by bench/accuracy/accuracy_sweep.
 //
 //   yale_eval [--data DIR] [--threads N] [--repeat N]
 //
@@ -85,19 +87,19 @@ std::vector<Variant> ablation()
     AlbedoOptions o = plain;
     o.nonnegative_light = true;
     v.push_back({"+ non-negative light", o});
-    o.median_window = AlbedoOptions{}.median_window;
-    v.push_back({"+ median prefilter", o});
     o.robust_iterations = AlbedoOptions{}.robust_iterations;
     v.push_back({"+ Tukey IRLS", o});
     o.highlight_sigma = AlbedoOptions{}.highlight_sigma;
     v.push_back({"+ highlight clamp (stride 1)", o});
     v.push_back({"**default** (+ auto stride)", AlbedoOptions{}});
     AlbedoOptions d;
+    d.median_window = 0.14f;
+    v.push_back({"default + median prefilter 0.14", d});
+    d.highlight_sigma = 2.5f;
+    v.push_back({"earlier default (median 0.14, clamp 2.5σ)", d});
+    d = {};
     d.nonnegative_light = false;
     v.push_back({"default without non-negative light", d});
-    d = {};
-    d.median_window = 0.0f;
-    v.push_back({"default without median prefilter", d});
     d = {};
     d.robust_iterations = 0;
     v.push_back({"default without IRLS", d});

@@ -19,10 +19,11 @@
 //  - AlbedoMethod::Robust (the default) — measured better on Extended Yale B (bench/yale):
 //      1. the lighting is solved only on pixels the model can explain: not saturated (any channel
 //         ≥ `saturation`), not near-black (< `black_level`), not grazing (N.Z < `grazing_nz`);
-//      2. on a subsampled grid (`stride`), against a robust low-frequency version of the image:
-//         the median of each channel over a window of `median_window`·sqrt(face pixels) (Suh et
-//         al.'s median-filter idea: shading explains the smooth part, albedo keeps the detail:
-//         eyes, brows, stubble, freckles do not bias the light);
+//      2. on a subsampled grid (`stride`), optionally against a robust low-frequency version of
+//         the image: the median of each channel over a window of `median_window`·sqrt(face
+//         pixels) (Suh et al.'s median-filter idea: shading explains the smooth part, albedo
+//         keeps the detail). Off by default: it helps with exact (photometric-stereo) normals
+//         but costs 0.0015 on the fitted geometry of the real pipeline (bench/accuracy);
 //      3. the light is constrained to be physically realisable: a non-negative combination of an
 //         ambient term and directional lights (`light_directions` on the sphere with direction z ≥
 //         `light_min_z`), found by non-negative least squares (Lawson & Hanson) on the 9×9 normal
@@ -35,8 +36,11 @@
 //    Scale: L_c is normalised so that the mean shading over the face is 1 in each channel (so the
 //    albedo is close to the image intensity, as in the thesis's initialisation); the light's
 //    colour therefore goes into the albedo, as it must with one image.
-//    Extended Yale B, PS normals, mean si-RMSE of 28 relit targets over 4 subjects: thesis 0.0844,
-//    default 0.0716 (each subject improves; the bench prints the ablation of every step).
+//    Extended Yale B, mean si-RMSE of 28 relit targets over 4 subjects (docs/accuracy.md,
+//    scripts/accuracy.sh): through the real pipeline (fitted geometry) thesis 0.0969, default
+//    0.0959 (identity 0.1324); on photometric-stereo normals thesis 0.0844, default 0.0727.
+//    The defaults median_window = 0 and highlight_sigma = 1.5 were chosen on that sweep (before:
+//    0.14 and 2.5, which gave 0.1014 through the pipeline and 0.0716 on PS normals).
 //
 // Conditioning: the normal matrix BᵀWB of every lighting solve is accumulated in double through
 // parallel_reduce (bit-identical for any thread count; never a dense pixels×9 QR). Its condition
@@ -93,8 +97,9 @@ struct AlbedoOptions {
     /// Robust: IRLS passes after the first solve, and the Tukey constant in MAD units.
     int robust_iterations = 8;
     float tukey_c = 4.685f;
-    /// Robust: median window as a fraction of sqrt(face pixel count); 0 disables the prefilter.
-    float median_window = 0.14f;
+    /// Robust: median window as a fraction of sqrt(face pixel count); 0 (the default) disables the
+    /// prefilter (0.14 was the earlier default, see above).
+    float median_window = 0.0f;
     /// Lighting solve on every stride-th pixel in x and y; 0 = automatic for Robust (smallest
     /// stride giving at most max_solve_pixels grid pixels), 1 for Thesis.
     int stride = 0;
@@ -105,7 +110,7 @@ struct AlbedoOptions {
     int light_directions = 256;  // Fibonacci-sphere samples before the z cut
     float light_min_z = -0.25f;  // lights behind the face beyond this cannot light it
     /// Robust: albedo upper clamp in robust σ of log albedo above the median; 0 disables.
-    float highlight_sigma = 2.5f;
+    float highlight_sigma = 1.5f;
 
     /// Conditioning and fallbacks (both methods).
     enum class Fallback { LowerOrder, Tikhonov };
