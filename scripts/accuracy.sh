@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates "what accuracy costs in time" (docs/accuracy.md): builds the benchmark programs,
 # runs the sweep of every accuracy knob on Extended Yale B, synthetic faces and the annotated
-# portraits (bench/accuracy/accuracy_sweep), draws the plot with gnuplot, and copies the plot and
-# the tables to docs/ (docs/accuracy_plot.png, docs/accuracy_table.md).
+# portraits (bench/accuracy/accuracy_sweep), draws the plot with gnuplot, and copies the plot, the
+# tables and the CSV to docs/ (docs/accuracy_plot.png, docs/accuracy_table.md, docs/accuracy.csv)
+# and replaces the generated part of docs/accuracy.md (between its two marker lines).
 #
 #   scripts/accuracy.sh [--build-dir DIR] [--repeat N] [--no-docs]
 #
@@ -63,5 +64,14 @@ done_at=$(date +%s)
 if [ "$docs" = 1 ]; then
   cp "$out/accuracy_plot.png" "$here/docs/accuracy_plot.png"
   cp "$out/accuracy_table.md" "$here/docs/accuracy_table.md"
+  cp "$out/sweep.csv" "$here/docs/accuracy.csv"
+  # docs/accuracy.md shows the tables between its two markers: replace what is between them.
+  md="$here/docs/accuracy.md"
+  if grep -q '^<!-- accuracy_table.md begins' "$md" 2>/dev/null; then
+    awk -v table="$out/accuracy_table.md" '
+      /^<!-- accuracy_table.md begins/ { print; while ((getline line < table) > 0) print line; skip = 1; next }
+      /^<!-- accuracy_table.md ends/ { skip = 0 }
+      !skip { print }' "$md" > "$md.tmp" && mv "$md.tmp" "$md"
+  fi
 fi
 echo "accuracy.sh: build $((built - start)) s, sweep and plot $((done_at - built)) s; results in $out"

@@ -68,11 +68,12 @@ void write_csv(const std::string& path, const std::vector<SweepRow>& rows)
 {
     File file(path);
     std::FILE* f = file.f;
-    std::fprintf(f,
-                 "index,setting,knob,time_ms,detect_ms,landmarks_ms,fit_ms,raster_ms,solve_ms,"
-                 "decompose_ms,relight_ms,yale_relit,yale_identity,yale_ratio,yale_oracle,"
-                 "yale_learned,yale_ps_normals_relit,yale_normal_mean_deg,yale_normal_median_deg,"
-                 "yale_decompose_ms");
+    std::fprintf(
+        f,
+        "index,setting,knob,time_ms,measured_ms,detect_ms,landmarks_ms,fit_ms,raster_ms,solve_ms,"
+        "decompose_ms,relight_ms,yale_relit,yale_identity,yale_ratio,yale_oracle,"
+        "yale_learned,yale_ps_normals_relit,yale_normal_mean_deg,yale_normal_median_deg,"
+        "yale_decompose_ms");
     for (const YaleRow& y : rows.front().yale) std::fprintf(f, ",yale_relit_%s", y.subject.c_str());
     std::fprintf(f,
                  ",synth_normal_mean_deg,synth_normal_median_deg,synth_albedo_si_rmse,"
@@ -83,13 +84,14 @@ void write_csv(const std::string& path, const std::vector<SweepRow>& rows)
         double ydec = 0;
         for (const YaleRow& y : r.yale) ydec += y.times.total / double(r.yale.size());
         std::fprintf(f,
-                     "%d,%s,%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.3f,%.5f,%.5f,%.4f,%.5f,%.5f,"
-                     "%.5f,%.3f,%.3f,%.2f",
-                     r.index, quoted(r.name).c_str(), quoted(r.knob).c_str(), r.time_ms(), t.detect,
-                     t.landmarks, t.fit, t.raster, t.solve, t.total, r.relight_ms(), r.yale_relit(),
-                     r.yale_identity(), r.yale_relit() / r.yale_identity(),
-                     r.yale_mean(&yale::PipelineErrors::oracle), r.yale_learned(),
-                     r.yale_ps_relit(), r.yale_mean(&yale::PipelineErrors::normal_mean),
+                     "%d,%s,%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.3f,%.5f,%.5f,%.4f,%.5f,"
+                     "%.5f,%.5f,%.3f,%.3f,%.2f",
+                     r.index, quoted(r.name).c_str(), quoted(r.knob).c_str(), r.time_ms(),
+                     r.measured_ms(), t.detect, t.landmarks, t.fit, t.raster, t.solve, t.total,
+                     r.relight_ms(), r.yale_relit(), r.yale_identity(),
+                     r.yale_relit() / r.yale_identity(), r.yale_mean(&yale::PipelineErrors::oracle),
+                     r.yale_learned(), r.yale_ps_relit(),
+                     r.yale_mean(&yale::PipelineErrors::normal_mean),
                      r.yale_mean(&yale::PipelineErrors::normal_median), ydec);
         for (const YaleRow& y : r.yale) std::fprintf(f, ",%.5f", y.errors.relit);
         const SyntheticScore& s = r.synthetic.mean;
@@ -138,10 +140,13 @@ void write_sweep_md(const std::string& path, const std::vector<SweepRow>& rows,
         f,
         "\nTime: one decomposition of each of the %d annotated portraits (412×600 to "
         "1920×1080; median of %d runs, mean over the portraits) plus one relight (median "
-        "over the Yale targets), %d thread(s); detect includes the 68 landmarks. Yale: "
+        "over the Yale targets), %d thread(s); detect includes the 68 landmarks. The stage "
+        "columns are as measured; in the time column the stages a knob cannot change are "
+        "charged at the default's measured time (the machine's other load moves them; "
+        "sweep.csv has both). Yale: "
         "si-RMSE of the 28 relit targets, mean of 4 subjects, and its ratio to the "
         "unrelit source; learned light: the light estimated from the other subjects' photos under "
-        "it (— where the knob leaves the decomposition of the light as it is); PS normals: "
+        "it (—: not measured for the detection and raster knobs); PS normals: "
         "the albedo solver alone on photometric-stereo normals. Synthetic: mean of %d cases. "
         "front: on the Pareto front of time "
         "vs Yale (Y) / synthetic (S) relit error. Whole run: %.0f s.\n",
@@ -283,6 +288,35 @@ double SweepRow::yale_ps_relit() const
     double s = 0;
     for (const YaleRow& y : yale) s += y.ps_relit;
     return yale.empty() ? 0.0 : s / double(yale.size());
+}
+
+void charge_times(std::vector<SweepRow>& rows)
+{
+    if (rows.empty()) return;
+    const SweepRow& def = rows.front();
+    const yale::StageTimes& d = def.portraits.times;
+    const double d_relight = def.relight_ms();
+    for (SweepRow& r : rows) {
+        const std::string& k = r.knob;
+        const bool solver = k == "albedo method" || k == "thesis iterations" ||
+                            k == "robust iterations" || k == "SH order" || k == "solve pixels" ||
+                            k.rfind("robust ", 0) == 0;
+        const bool fit = k == "fit iterations" || k == "contour" || k == "expressions";
+        const bool raster = k == "raster";
+        const bool relight = k == "relight shading" || k == "shadow quality";
+        if (&r == &def || !(solver || fit || raster || relight)) {
+            r.charged_ms = r.measured_ms();
+            continue;
+        }
+        const yale::StageTimes& t = r.portraits.times;
+        if (relight) {
+            r.charged_ms = d.total + r.relight_ms();
+            continue;
+        }
+        const double unchanged = d.total - d.fit - d.raster - d.solve;  // detect, landmarks, …
+        r.charged_ms = unchanged + (fit ? t.fit : d.fit) + (fit || raster ? t.raster : d.raster) +
+                       t.solve + d_relight;
+    }
 }
 
 void mark_pareto(std::vector<SweepRow>& rows)

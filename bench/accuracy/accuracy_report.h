@@ -33,10 +33,21 @@ struct SweepRow {
     double yale_learned() const;
     double yale_ps_relit() const;
     double relight_ms() const { return yale_mean(&yale::PipelineErrors::relight_ms); }
-    /// The time axis: a decomposition of a real portrait (mean over the portraits) plus one
+    /// As measured: a decomposition of a real portrait (mean over the portraits) plus one
     /// relight (median over the Yale targets), ms.
-    double time_ms() const { return portraits.times.total + relight_ms(); }
+    double measured_ms() const { return portraits.times.total + relight_ms(); }
+    /// The time axis (set by charge_times; measured_ms() until then).
+    double time_ms() const { return charged_ms > 0 ? charged_ms : measured_ms(); }
+    double charged_ms = 0;
 };
+
+/// The time axis of each row: the stages its knob can change as measured, the others (which run
+/// the same code as the defaults') at the default row's measured time, so that the load of a
+/// shared machine on unchanged stages does not move a setting along the axis. A knob of the
+/// solver changes the solve; of the fit: fit, raster and solve; of the raster: raster and solve;
+/// of the relight: the relight; of detection (and unknown knobs): every stage. The first row must
+/// be the defaults.
+void charge_times(std::vector<SweepRow>& rows);
 
 /// Marks the rows that no other row beats in both time and error (Yale relit; synthetic relit).
 void mark_pareto(std::vector<SweepRow>& rows);

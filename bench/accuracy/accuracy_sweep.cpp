@@ -239,6 +239,7 @@ int main(int argc, char** argv)
                          rows.back().synthetic.mean.relit, rows.back().time_ms(), t_yale,
                          t_learned - t_yale, t_synth - t_learned, seconds_since(t0) - t_synth);
         }
+        charge_times(rows);
         mark_pareto(rows);
         ReportContext ctx;
         ctx.repeats = repeats;

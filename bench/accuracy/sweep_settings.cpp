@@ -23,7 +23,7 @@ std::vector<Setting> sweep_settings()
             s.decompose.albedo.method = AlbedoMethod::Thesis;
             s.decompose.albedo.iterations = it;
         });
-    for (int it : {0, 2, 4, 16})
+    for (int it : {0, 1, 4, 8})
         add("robust IRLS " + std::to_string(it) + " it.", "robust iterations",
             [it](Setting& s) { s.decompose.albedo.robust_iterations = it; });
     add("SH order 1", "SH order", [](Setting& s) { s.decompose.albedo.order = 1; });

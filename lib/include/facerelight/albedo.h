@@ -38,9 +38,10 @@
 //    colour therefore goes into the albedo, as it must with one image.
 //    Extended Yale B, mean si-RMSE of 28 relit targets over 4 subjects (docs/accuracy.md,
 //    scripts/accuracy.sh): through the real pipeline (fitted geometry) thesis 0.0969, default
-//    0.0959 (identity 0.1324); on photometric-stereo normals thesis 0.0844, default 0.0727.
-//    The defaults median_window = 0 and highlight_sigma = 1.5 were chosen on that sweep (before:
-//    0.14 and 2.5, which gave 0.1014 through the pipeline and 0.0716 on PS normals).
+//    0.0953 (identity 0.1324); on photometric-stereo normals thesis 0.0844, default 0.0727.
+//    The defaults median_window = 0, highlight_sigma = 1.5 and robust_iterations = 2 were chosen
+//    on that sweep (before: 0.14, 2.5 and 8, which gave 0.1013 through the pipeline and 0.0716 on
+//    PS normals). With a light learned from another person's photo, thesis 0.1146, default 0.1190.
 //
 // Conditioning: the normal matrix BᵀWB of every lighting solve is accumulated in double through
 // parallel_reduce (bit-identical for any thread count; never a dense pixels×9 QR). Its condition
@@ -95,7 +96,7 @@ struct AlbedoOptions {
     float grazing_nz = 0.2f;    // N.Z below this: grazing
 
     /// Robust: IRLS passes after the first solve, and the Tukey constant in MAD units.
-    int robust_iterations = 8;
+    int robust_iterations = 2;
     float tukey_c = 4.685f;
     /// Robust: median window as a fraction of sqrt(face pixel count); 0 (the default) disables the
     /// prefilter (0.14 was the earlier default, see above).
