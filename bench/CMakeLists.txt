@@ -19,3 +19,6 @@ add_subdirectory(yale)
 
 # refine_eval: the geometry refinement on Extended Yale B with the real pipeline, and its cost.
 add_subdirectory(refine)
+
+# accuracy_sweep, synth_faces: what accuracy costs in time (scripts/accuracy.sh).
+add_subdirectory(accuracy)
