@@ -64,6 +64,11 @@ std::vector<Setting> sweep_settings()
     add("detect, never upsample", "detection scale",
         [](Setting& s) { s.decompose.detect.upsample = UpsamplePolicy::Never; });
     add("coverage 1 sample", "raster", [](Setting& s) { s.decompose.coverage_samples = 1; });
+    add("refine geometry (size 80)", "refine", [](Setting& s) { s.decompose.refine = true; });
+    add("refine geometry (size 160)", "refine", [](Setting& s) {
+        s.decompose.refine = true;
+        s.decompose.refine_options.solve_size = 160;
+    });
     add("relight exact per light", "relight shading", [](Setting& s) { s.relight.exact = true; });
     for (float soft : {0.0f, 2.0f, 8.0f})
         add("relight cast shadows, softness " + std::to_string(int(soft)), "shadow quality",
