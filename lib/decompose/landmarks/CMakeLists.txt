@@ -4,5 +4,6 @@ target_sources(facerelight_decompose PRIVATE
   detection_plan.cpp
   landmark_detector.cpp
   landmark_error.cpp
+  predictor_cache.cpp
   pts_io.cpp
   resample8.cpp)

@@ -2,16 +2,19 @@
 // interface. This is the only translation unit that includes dlib (it alone costs ~18 s and
 // ~730 MiB to compile): keep it that way.
 #include <facerelight/error.h>
+#include <facerelight/image.h>
 #include <facerelight/landmarks.h>
 #include <facerelight/parallel.h>
 #include <facerelight/paths.h>
 
 #include "detection_plan.h"
+#include "predictor_cache.h"
 #include "resample8.h"
 
 #include <dlib/image_processing.h>
 #include <dlib/image_processing/frontal_face_detector.h>
 #include <dlib/image_transforms/image_pyramid.h>
+#include <dlib/revision.h>
 #include <dlib/serialize.h>
 
 #include <algorithm>
@@ -21,6 +24,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -116,13 +120,44 @@ dlib::rectangle to_dlib(const FaceBox& b)
     return dlib::rectangle(l, t, std::max(l, r), std::max(t, bo));
 }
 
-/// dlib's built-in HOG detector, the same for every model: built once per process (~0.3 s,
-/// decompressing and deserialising dlib's embedded string) on first use.
+/// dlib's built-in frontal face detector. Nearly all of its construction time (~0.3 s on an
+/// idle machine, over 1 s on a busy one) goes into entropy-decoding dlib's compressed embedded
+/// string; deserialising the 155 kB it gives takes ~5 ms. The decoded bytes are therefore kept
+/// in the cache folder (predictor_cache.h), keyed by the dlib version.
+HogDetector load_frontal_face_detector()
+{
+    using landmarks_detail::read_cached_blob;
+    using landmarks_detail::write_cached_blob;
+    const std::string name = "frontal_face_detector.dlib";
+    const std::string version = "dlib " + std::to_string(DLIB_MAJOR_VERSION) + "." +
+                                std::to_string(DLIB_MINOR_VERSION) + "." +
+                                std::to_string(DLIB_PATCH_VERSION);
+    auto parse = [](const std::string& bytes) {
+        std::istringstream in(bytes);
+        HogDetector detector;
+        dlib::deserialize(detector, in);
+        return detector;
+    };
+    const std::string cached = read_cached_blob(name, version);
+    if (!cached.empty()) {
+        try {
+            HogDetector detector = parse(cached);
+            if (detector.num_detectors() > 0) return detector;
+        } catch (const std::exception&) {
+        }
+    }
+    const std::string bytes = dlib::get_serialized_frontal_faces();
+    HogDetector detector = parse(bytes);
+    write_cached_blob(name, version, bytes);
+    return detector;
+}
+
+/// dlib's built-in HOG detector, the same for every model: built once per process on first use.
 struct HogPrototypes {
     HogDetector whole;  // the whole pyramid
     HogDetector top;    // only levels 0 .. kSplitLevels − 1
 
-    HogPrototypes() : whole(dlib::get_frontal_face_detector())
+    HogPrototypes() : whole(load_frontal_face_detector())
     {
         dlib::scan_fhog_pyramid<Pyramid> scanner;
         scanner.copy_configuration(whole.get_scanner());
@@ -139,12 +174,162 @@ const HogPrototypes& hog()
     return prototypes;
 }
 
+/// The pixels of an RgbView as dlib's shape predictor reads them: the intensity (mean of R, G,
+/// B) of the pixel, 0 outside the image.
+struct RgbIntensity {
+    const RgbView& view;
+    float operator()(const dlib::point& p) const
+    {
+        if (p.x() < 0 || p.y() < 0 || p.x() >= view.width || p.y() >= view.height) return 0.0f;
+        const std::uint8_t* q = view.data + p.y() * view.stride + p.x() * 3;
+        return dlib::get_pixel_intensity(dlib::rgb_pixel(q[0], q[1], q[2]));
+    }
+};
+
+/// The regression-tree cascade of dlib's shape_predictor, evaluated on flat arrays
+/// (predictor_cache.h). The arithmetic is dlib's own (shape_predictor::operator() and
+/// impl::extract_feature_pixel_values in dlib 19.24), on the same types, so the landmarks are
+/// identical; only where the trees live differs.
+struct ShapeModel {
+    landmarks_detail::FlatPredictor flat;
+    dlib::matrix<float, 0, 1> initial_shape;
+    std::vector<std::vector<unsigned long>> anchor_idx;
+    std::vector<std::vector<dlib::vector<float, 2>>> deltas;
+
+    void adopt(landmarks_detail::FlatPredictor&& f);
+    void read_dlib_file(const std::string& path);
+
+    template <class Pixels>
+    Landmarks predict(const Pixels& pixels, const dlib::rectangle& rect) const;
+};
+
+void ShapeModel::adopt(landmarks_detail::FlatPredictor&& f)
+{
+    flat = std::move(f);
+    initial_shape.set_size(long(flat.initial_shape.size()));
+    for (long i = 0; i < initial_shape.size(); ++i) initial_shape(i) = flat.initial_shape[i];
+    anchor_idx.assign(flat.cascades(), {});
+    deltas.assign(flat.cascades(), {});
+    for (std::size_t c = 0; c < flat.cascades(); ++c)
+        for (std::uint32_t k = flat.cascade_features[c]; k < flat.cascade_features[c + 1]; ++k) {
+            anchor_idx[c].push_back(flat.anchor[k]);
+            deltas[c].emplace_back(flat.delta[2 * k], flat.delta[2 * k + 1]);
+        }
+}
+
+/// Reads dlib's serialised shape_predictor (the fields of dlib::deserialize(shape_predictor&),
+/// in its order) and flattens it.
+void ShapeModel::read_dlib_file(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error("landmark model " + path + ": cannot open");
+    int version = 0;
+    dlib::matrix<float, 0, 1> init;
+    std::vector<std::vector<dlib::impl::regression_tree>> forests;
+    std::vector<std::vector<unsigned long>> anchors;
+    std::vector<std::vector<dlib::vector<float, 2>>> offsets;
+    dlib::deserialize(version, in);
+    if (version != 1) throw dlib::serialization_error("unexpected shape_predictor version");
+    dlib::deserialize(init, in);
+    dlib::deserialize(forests, in);
+    dlib::deserialize(anchors, in);
+    dlib::deserialize(offsets, in);
+    if (init.size() % 2 != 0 || anchors.size() != forests.size() ||
+        offsets.size() != forests.size())
+        throw dlib::serialization_error("inconsistent shape_predictor");
+
+    landmarks_detail::FlatPredictor f;
+    f.parts = std::uint32_t(init.size() / 2);
+    for (long i = 0; i < init.size(); ++i) f.initial_shape.push_back(init(i));
+    std::size_t leaves = 0;
+    for (const auto& forest : forests)
+        for (const auto& tree : forest) leaves += tree.leaf_values.size();
+    const std::size_t dims = 2 * std::size_t(f.parts);
+    f.leaf_count = leaves;
+    f.leaf_values = allocate_pixels(std::max<std::size_t>(1, leaves * dims));
+    f.cascade_trees.push_back(0);
+    f.cascade_features.push_back(0);
+    f.tree_splits.push_back(0);
+    f.tree_leaves.push_back(0);
+    std::size_t leaf = 0;
+    for (std::size_t c = 0; c < forests.size(); ++c) {
+        if (anchors[c].size() != offsets[c].size())
+            throw dlib::serialization_error("inconsistent shape_predictor features");
+        for (std::size_t k = 0; k < anchors[c].size(); ++k) {
+            f.anchor.push_back(std::uint32_t(anchors[c][k]));
+            f.delta.push_back(offsets[c][k].x());
+            f.delta.push_back(offsets[c][k].y());
+        }
+        f.cascade_features.push_back(std::uint32_t(f.anchor.size()));
+        for (const auto& tree : forests[c]) {
+            for (const auto& s : tree.splits) {
+                f.split_feature.push_back(std::uint32_t(s.idx1));
+                f.split_feature.push_back(std::uint32_t(s.idx2));
+                f.split_threshold.push_back(s.thresh);
+            }
+            for (const auto& v : tree.leaf_values) {
+                if (std::size_t(v.size()) != dims)
+                    throw dlib::serialization_error("leaf of the wrong size");
+                float* dst = f.leaf_values.get() + leaf * dims;
+                for (std::size_t k = 0; k < dims; ++k) dst[k] = v(long(k));
+                ++leaf;
+            }
+            f.tree_splits.push_back(std::uint32_t(f.split_threshold.size()));
+            f.tree_leaves.push_back(std::uint32_t(leaf));
+        }
+        f.cascade_trees.push_back(std::uint32_t(f.tree_splits.size() - 1));
+    }
+    f.validate("landmark model " + path);
+    adopt(std::move(f));
+}
+
+template <class Pixels>
+Landmarks ShapeModel::predict(const Pixels& pixels, const dlib::rectangle& rect) const
+{
+    const std::size_t dims = initial_shape.size();
+    dlib::matrix<float, 0, 1> current_shape = initial_shape;
+    std::vector<float> feature_pixel_values;
+    const dlib::point_transform_affine tform_to_img = dlib::impl::unnormalizing_tform(rect);
+    for (std::size_t c = 0; c < flat.cascades(); ++c) {
+        const dlib::matrix<float, 2, 2> tform = dlib::matrix_cast<float>(
+            dlib::impl::find_tform_between_shapes(initial_shape, current_shape).get_m());
+        const std::vector<unsigned long>& anchor = anchor_idx[c];
+        const std::vector<dlib::vector<float, 2>>& delta = deltas[c];
+        feature_pixel_values.resize(delta.size());
+        for (std::size_t i = 0; i < delta.size(); ++i) {
+            const dlib::point p =
+                tform_to_img(tform * delta[i] + dlib::impl::location(current_shape, anchor[i]));
+            feature_pixel_values[i] = pixels(p);
+        }
+        float* shape = &current_shape(0);
+        const float* fv = feature_pixel_values.data();
+        for (std::uint32_t t = flat.cascade_trees[c]; t < flat.cascade_trees[c + 1]; ++t) {
+            const std::uint32_t* feature = flat.split_feature.data() + 2 * flat.tree_splits[t];
+            const float* threshold = flat.split_threshold.data() + flat.tree_splits[t];
+            const std::uint32_t splits = flat.tree_splits[t + 1] - flat.tree_splits[t];
+            std::uint32_t i = 0;
+            while (i < splits)
+                i = fv[feature[2 * i]] - fv[feature[2 * i + 1]] > threshold[i] ? 2 * i + 1
+                                                                               : 2 * i + 2;
+            const float* leaf = flat.leaf(flat.tree_leaves[t] + (i - splits));
+            for (std::size_t k = 0; k < dims; ++k) shape[k] += leaf[k];
+        }
+    }
+    Landmarks points{};
+    for (int i = 0; i < kLandmarkCount; ++i) {
+        const dlib::point p = tform_to_img(dlib::impl::location(current_shape, unsigned(i)));
+        points[std::size_t(i)] = Eigen::Vector2f(float(p.x()), float(p.y()));
+    }
+    return points;
+}
+
 }  // namespace
 
 struct LandmarkDetector::Impl {
     std::string path;
     double load_ms = 0;
-    dlib::shape_predictor predictor;
+    bool from_cache = false;
+    ShapeModel shape;
 
     /// Raw detections of one pass image (dlib's own non-maximum suppression applied).
     std::vector<dlib::rect_detection> scan(const RgbView& img, double threshold) const;
@@ -222,9 +407,14 @@ LandmarkDetector::LandmarkDetector(const std::string& model_path) : m_impl(std::
         for (std::int64_t b = b0; b < b1; ++b) {
             try {
                 if (b == 0) {
-                    std::ifstream in(model_path, std::ios::binary);
-                    if (!in) throw Error("landmark model " + model_path + ": cannot open");
-                    dlib::deserialize(m_impl->predictor, in);
+                    landmarks_detail::FlatPredictor flat;
+                    if (landmarks_detail::read_predictor_cache(model_path, flat)) {
+                        m_impl->shape.adopt(std::move(flat));
+                        m_impl->from_cache = true;
+                    } else {
+                        m_impl->shape.read_dlib_file(model_path);
+                        landmarks_detail::write_predictor_cache(model_path, m_impl->shape.flat);
+                    }
                 } else {
                     hog();
                 }
@@ -241,9 +431,9 @@ LandmarkDetector::LandmarkDetector(const std::string& model_path) : m_impl(std::
         }
     });
     if (!failure.empty()) throw Error(failure);
-    if (m_impl->predictor.num_parts() != std::size_t(kLandmarkCount))
+    if (m_impl->shape.flat.parts != std::uint32_t(kLandmarkCount))
         throw Error("landmark model " + model_path + ": predicts " +
-                    std::to_string(m_impl->predictor.num_parts()) + " points, expected " +
+                    std::to_string(m_impl->shape.flat.parts) + " points, expected " +
                     std::to_string(kLandmarkCount));
     m_impl->load_ms = ms_since(t0);
 }
@@ -280,6 +470,10 @@ double LandmarkDetector::load_ms() const
 {
     return m_impl->load_ms;
 }
+bool LandmarkDetector::loaded_from_cache() const
+{
+    return m_impl->from_cache;
+}
 
 Landmarks LandmarkDetector::predict(const ImageView8& image, const FaceBox& box) const
 {
@@ -294,14 +488,8 @@ Landmarks LandmarkDetector::predict(const ImageView8& image, const FaceBox& box)
         copy_to_rgb8(rgb, image);
         view = rgb_view(rgb.view());
     }
-    // dlib returns whole-pixel positions (full_object_detection stores integer points).
-    const dlib::full_object_detection shape = m_impl->predictor(view, to_dlib(box));
-    Landmarks points{};
-    for (int i = 0; i < kLandmarkCount; ++i) {
-        const dlib::point& p = shape.part(unsigned(i));
-        points[std::size_t(i)] = Eigen::Vector2f(float(p.x()), float(p.y()));
-    }
-    return points;
+    // Whole-pixel positions, as dlib's full_object_detection stores them.
+    return m_impl->shape.predict(RgbIntensity{view}, to_dlib(box));
 }
 
 std::vector<DetectedFace> LandmarkDetector::detect(const ImageView8& image,
@@ -367,11 +555,7 @@ std::vector<DetectedFace> LandmarkDetector::detect(const ImageView8& image,
     parallel_for(0, std::int64_t(faces.size()), 1, [&](std::int64_t b0, std::int64_t b1) {
         for (std::int64_t i = b0; i < b1; ++i) {
             DetectedFace& f = faces[std::size_t(i)];
-            const dlib::full_object_detection shape = m_impl->predictor(view, to_dlib(f.box));
-            for (int k = 0; k < kLandmarkCount; ++k) {
-                const dlib::point& p = shape.part(unsigned(k));
-                f.landmarks[std::size_t(k)] = Eigen::Vector2f(float(p.x()), float(p.y()));
-            }
+            f.landmarks = m_impl->shape.predict(RgbIntensity{view}, to_dlib(f.box));
         }
     });
     local.landmarks_ms = ms_since(t_lm);

@@ -157,7 +157,8 @@ struct DetectStats {
 };
 
 /// HOG face detector + 68-point shape predictor. Constructing one loads the predictor
-/// (~100 MB, ~0.85 s): use shared() to load it once per process. detect() and predict() are
+/// (~100 MB: ~0.85 s from dlib's file, ~0.1 s from facerelight's cache of it, see
+/// loaded_from_cache()): use shared() to load it once per process. detect() and predict() are
 /// const and safe to call from several threads at once.
 class FACERELIGHT_API LandmarkDetector {
 public:
@@ -178,6 +179,11 @@ public:
     const std::string& model_path() const;
     /// Time spent loading the model and building the detector, in ms.
     double load_ms() const;
+    /// True when the predictor came from facerelight's cache of it rather than from dlib's file
+    /// (the first load of a model writes the cache: $FACERELIGHT_CACHE_DIR, else
+    /// $XDG_CACHE_HOME/facerelight or ~/.cache/facerelight; FACERELIGHT_CACHE_DIR=none turns it
+    /// off). Both give identical landmarks.
+    bool loaded_from_cache() const;
 
     /// Faces in `image`, largest first (ties: higher score first), each with its 68 landmarks.
     /// Empty when there is none. Throws Error for an invalid view (null data, size ≤ 0,
