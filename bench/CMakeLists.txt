@@ -16,3 +16,9 @@ target_link_libraries(bench_relight PRIVATE facerelight_core benchmark::benchmar
 
 # yale_eval: the Extended Yale B protocol of shared/docs/REFERENCE_FIGURES.md.
 add_subdirectory(yale)
+
+# bench_exr_write: writing a decomposition's 19-channel AOV EXR, beside the photo's 3 half
+# channels (what oiiotool -d half writes).
+add_executable(bench_exr_write bench_exr_write.cpp)
+target_link_libraries(bench_exr_write PRIVATE facerelight_core benchmark::benchmark)
+target_compile_definitions(bench_exr_write PRIVATE FACERELIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

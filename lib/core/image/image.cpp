@@ -4,14 +4,20 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace facerelight {
 
 Channel::Channel() = default;
 
 Channel::Channel(std::string name, PixelType type, std::size_t count, float fill)
-    : m_name(std::move(name)), m_type(type), m_size(count), m_data(allocate_pixels(count))
+    : m_name(std::move(name)), m_type(type), m_size(count)
 {
+    if (fill == 0.0f && !std::signbit(fill)) {
+        m_data = allocate_zeroed_pixels(count);
+        return;
+    }
+    m_data = allocate_pixels(count);
     std::fill(m_data.get(), m_data.get() + count, fill);
 }
 

@@ -7,13 +7,20 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <Imath/half.h>
+
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <atomic>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 namespace fs = std::filesystem;
 
@@ -21,6 +28,8 @@ namespace facerelight {
 namespace {
 
 constexpr int kBandRows = 64;
+// Rows per write_scanlines call of an EXR: 8 ZIP chunks, which OpenEXR compresses in parallel.
+constexpr int kExrBandRows = 128;
 
 // Debian's OIIO prints "OIIO DEBUG:" lines on stderr unless told not to (ENVIRONMENT.md); a
 // user who sets $OPENIMAGEIO_DEBUG keeps OIIO's own behaviour.
@@ -137,6 +146,66 @@ bool same_file(const std::string& a, const std::string& b)
     if (pa == pb) return true;
     std::error_code ec;
     return fs::exists(pa, ec) && fs::exists(pb, ec) && fs::equivalent(pa, pb, ec);
+}
+
+/// float → half bits, rounding to nearest even (the conversion of Imath's half(float)).
+void to_half_scalar(std::uint16_t* dst, const float* src, std::size_t n)
+{
+    for (std::size_t i = 0; i < n; ++i) dst[i] = imath_float_to_half(src[i]);
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+/// The same with the F16C instruction (8 values at a time), where the CPU has it: Debian builds
+/// for plain x86-64, so it is chosen at run time.
+__attribute__((target("avx,f16c"))) void to_half_f16c(std::uint16_t* dst, const float* src,
+                                                      std::size_t n)
+{
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        const __m256 v = _mm256_loadu_ps(src + i);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + i),
+                         _mm256_cvtps_ph(v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+    }
+    for (; i < n; ++i) dst[i] = imath_float_to_half(src[i]);
+}
+#endif
+
+using ToHalf = void (*)(std::uint16_t*, const float*, std::size_t);
+
+ToHalf to_half_function()
+{
+#if defined(__x86_64__) || defined(__i386__)
+    if (__builtin_cpu_supports("f16c") && __builtin_cpu_supports("avx")) return to_half_f16c;
+#endif
+    return to_half_scalar;
+}
+
+/// Rows [y0, y1) of the EXR channels in the file's native layout: per pixel, each channel in
+/// its own type (half or float), in channel order.
+void pack_native_rows(unsigned char* dst, const std::vector<const Channel*>& chans,
+                      const std::vector<bool>& is_float, std::size_t pixel_bytes, int width, int y0,
+                      int y1)
+{
+    static const ToHalf to_half = to_half_function();
+    const std::size_t w = std::size_t(width);
+    std::vector<std::uint16_t> halves(w);
+    for (int y = y0; y < y1; ++y) {
+        unsigned char* row = dst + std::size_t(y - y0) * w * pixel_bytes;
+        std::size_t offset = 0;
+        for (std::size_t c = 0; c < chans.size(); ++c) {
+            const float* src = chans[c]->data() + std::size_t(y) * w;
+            unsigned char* out = row + offset;
+            if (is_float[c]) {
+                for (std::size_t x = 0; x < w; ++x) std::memcpy(out + x * pixel_bytes, src + x, 4);
+                offset += 4;
+            } else {
+                to_half(halves.data(), src, w);
+                for (std::size_t x = 0; x < w; ++x)
+                    std::memcpy(out + x * pixel_bytes, halves.data() + x, 2);
+                offset += 2;
+            }
+        }
+    }
 }
 
 }  // namespace
@@ -297,9 +366,36 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
         if (auto nl = e.find('\n'); nl != std::string::npos) e.resize(nl);
         fail(e.empty() ? "cannot create the file" : e);
     }
-    std::vector<float> band(std::size_t(kBandRows) * image.width() * nch);
+    if (exr) {
+        // EXR channels are converted to their file types here (in parallel, with F16C where
+        // the CPU has it) and handed to OIIO in the native layout: OIIO's own per-channel
+        // conversion of mixed half/float channels costs more than compressing them.
+        std::vector<bool> is_float;
+        std::size_t pixel_bytes = 0;
+        for (const Channel* c : chans) {
+            is_float.push_back(c->type() == PixelType::Float);
+            pixel_bytes += is_float.back() ? 4 : 2;
+        }
+        const std::size_t row_bytes = std::size_t(image.width()) * pixel_bytes;
+        const std::size_t band_floats = (std::size_t(kExrBandRows) * row_bytes + 3) / 4;
+        const std::shared_ptr<float> band = allocate_pixels(band_floats);
+        auto* bytes = reinterpret_cast<unsigned char*>(band.get());
+        for (int y0 = 0; y0 < image.height(); y0 += kExrBandRows) {
+            const int y1 = std::min(image.height(), y0 + kExrBandRows);
+            parallel_for(y0, y1, 16, [&](std::int64_t a, std::int64_t b) {
+                pack_native_rows(bytes + std::size_t(a - y0) * row_bytes, chans, is_float,
+                                 pixel_bytes, image.width(), int(a), int(b));
+            });
+            if (!out->write_scanlines(spec.y + y0, spec.y + y1, 0, OIIO::TypeUnknown, bytes)) {
+                std::string e = out->geterror();
+                if (auto nl = e.find('\n'); nl != std::string::npos) e.resize(nl);
+                fail(e.empty() ? "write failed" : e);
+            }
+        }
+    }
+    std::vector<float> band(exr ? 0 : std::size_t(kBandRows) * image.width() * nch);
     const std::size_t rowpix = std::size_t(image.width());
-    for (int y0 = 0; y0 < image.height(); y0 += kBandRows) {
+    for (int y0 = 0; !exr && y0 < image.height(); y0 += kBandRows) {
         const int y1 = std::min(image.height(), y0 + kBandRows);
         const std::size_t n = std::size_t(y1 - y0) * rowpix;
         for (int c = 0; c < nch; ++c) {

@@ -46,11 +46,15 @@ struct Box2i {
 /// mapped with transparent huge pages: on these VMs touching fresh memory costs ~4 ms per MB with
 /// 4 KiB pages and a tenth of that with 2 MiB pages, which dominates a 9 MP decomposition.
 FACERELIGHT_API std::shared_ptr<float> allocate_pixels(std::size_t count);
+/// The same, filled with +0.0f. Large buffers cost nothing until written: their fresh pages read
+/// as zero, so the untouched outside of a face layer never becomes resident memory.
+FACERELIGHT_API std::shared_ptr<float> allocate_zeroed_pixels(std::size_t count);
 
 /// One named channel: width × height floats, row-major.
 class FACERELIGHT_API Channel {
 public:
     Channel();
+    /// A channel of `count` pixels set to `fill` (+0 costs nothing: allocate_zeroed_pixels).
     Channel(std::string name, PixelType type, std::size_t count, float fill = 0.0f);
     /// A channel that takes over `pixels` without copying them.
     Channel(std::string name, PixelType type, std::vector<float>&& pixels);
@@ -127,7 +131,8 @@ public:
     Box2i display_window() const { return m_display; }
     void set_display_window(const Box2i& box) { m_display = box; }
 
-    /// Adds (or replaces) a channel filled with `fill`; returns its pixels.
+    /// Adds (or replaces) a channel filled with `fill`; returns its pixels. A fill of +0 writes
+    /// nothing (see allocate_zeroed_pixels): write only the pixels that differ.
     float* add_channel(const std::string& name, PixelType type, float fill = 0.0f);
     /// Adds (or replaces) a channel that takes over `pixels` (width × height) without a copy.
     void add_channel(const std::string& name, PixelType type, std::vector<float>&& pixels);

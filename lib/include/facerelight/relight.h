@@ -83,8 +83,9 @@ struct RelightOptions {
     bool use_key_side = true;  // apply the scene's key_side from facerelight:pose
     /// Scale the new light so that the bright part of the face (the 90th percentile of its
     /// diffuse SH luminance on the face's normals) is as bright as under the source lighting: a
-    /// style then changes the look of the light, not the exposure of the face. `exposure` applies on top. Off for physically given
-    /// scenes (DESIGN §7: a directional light of intensity k shows ρ·k on a facing surface).
+    /// style then changes the look of the light, not the exposure of the face. `exposure` applies
+    /// on top. Off for physically given scenes (DESIGN §7: a directional light of intensity k shows
+    /// ρ·k on a facing surface).
     bool match_exposure = false;
 };
 
@@ -122,9 +123,9 @@ struct CollapseError {
 };
 
 struct RelightResult {
-    RelightPlan plan;  // the passes run, with their measured times
+    RelightPlan plan;            // the passes run, with their measured times
     float exposure_gain = 1.0f;  // the gain match_exposure applied (1 when off)
-    ShLight light;     // the new facerelight:sh of the face (working space)
+    ShLight light;               // the new facerelight:sh of the face (working space)
     float feather_px = 0.0f;
     std::optional<CollapseError> collapse;  // with `exact`: SH-9 collapse vs exact shading
     std::vector<std::string> notes;         // e.g. how key_side was resolved

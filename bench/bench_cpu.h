@@ -1,0 +1,18 @@
+// CPU time of the whole process (every thread: ours, OpenEXR's), for benchmarks on shared
+// machines where wall time mostly measures the other users.
+#pragma once
+
+#include <sys/resource.h>
+
+namespace facerelight::bench {
+
+/// User + system CPU time of this process so far, in ms.
+inline double process_cpu_ms()
+{
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return 1e3 * double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-3 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+}  // namespace facerelight::bench
