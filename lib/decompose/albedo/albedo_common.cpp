@@ -26,6 +26,8 @@ Prepared prepare(const AlbedoInputs& src, const AlbedoOptions& options)
     p.count = src.count;
     p.width = src.width;
     p.height = src.height;
+    p.x0 = src.x0;
+    p.y0 = src.y0;
     for (int c = 0; c < 3; ++c) p.rgb[c] = src.rgb[c];
     p.mask = src.mask;
     p.mask_as_weight = options.mask_as_weight;

@@ -25,6 +25,14 @@ enum PixelFlag : std::uint8_t {
 struct Prepared {
     std::size_t count = 0;
     int width = 0, height = 0;
+    int x0 = 0, y0 = 0;  // image position of pixel 0 (AlbedoInputs)
+    /// The first column and row (≥ 0) of the pixels whose image coordinates are multiples of
+    /// `stride`: the solve grid.
+    int grid_origin(int image_origin, int stride) const
+    {
+        const int r = image_origin % stride;
+        return r <= 0 ? -r : stride - r;
+    }
     const float* rgb[3] = {nullptr, nullptr, nullptr};
     const float* mask = nullptr;
     std::vector<float> normal;  // 3 per pixel, unit (0 where not kOutput)

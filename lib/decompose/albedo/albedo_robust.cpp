@@ -23,6 +23,7 @@ namespace {
 
 struct Grid {
     int stride = 1;
+    int ox = 0, oy = 0;               // first grid column and row of the input
     int radius = 0;                   // window half-width in grid steps
     std::vector<std::size_t> pixels;  // image index of each grid face pixel
     std::vector<std::array<double, 9>> basis;
@@ -42,13 +43,15 @@ Grid make_grid(const Prepared& p, const AlbedoOptions& options)
     g.stride = s;
     const double window = double(options.median_window) * std::sqrt(double(p.face_pixels));
     g.radius = int(std::lround(0.5 * window)) / s;
-    g.gw = (p.width + s - 1) / s;
-    g.gh = (p.height + s - 1) / s;
+    g.ox = p.grid_origin(p.x0, s);
+    g.oy = p.grid_origin(p.y0, s);
+    g.gw = p.width > g.ox ? (p.width - g.ox + s - 1) / s : 0;
+    g.gh = p.height > g.oy ? (p.height - g.oy + s - 1) / s : 0;
     g.lookup.assign(std::size_t(g.gw) * std::size_t(g.gh), -1);
     for (int gy = 0; gy < g.gh; ++gy)
         for (int gx = 0; gx < g.gw; ++gx) {
-            const std::size_t i = std::size_t(gy) * std::size_t(s) * std::size_t(p.width) +
-                                  std::size_t(gx) * std::size_t(s);
+            const std::size_t i =
+                std::size_t(g.oy + gy * s) * std::size_t(p.width) + std::size_t(g.ox + gx * s);
             if (!(p.flags[i] & kFace)) continue;
             g.lookup[std::size_t(gy) * std::size_t(g.gw) + std::size_t(gx)] =
                 std::int32_t(g.pixels.size());
@@ -78,8 +81,8 @@ std::vector<double> grid_values(const Grid& g, const Prepared& p, int c, bool re
                 y[std::size_t(k)] = I[i];
                 continue;
             }
-            const int gx = int(i % std::size_t(p.width)) / g.stride;
-            const int gy = int(i / std::size_t(p.width)) / g.stride;
+            const int gx = (int(i % std::size_t(p.width)) - g.ox) / g.stride;
+            const int gy = (int(i / std::size_t(p.width)) - g.oy) / g.stride;
             window.clear();
             for (int dy = -g.radius; dy <= g.radius; ++dy) {
                 const int yy = gy + dy;

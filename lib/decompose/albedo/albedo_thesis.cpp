@@ -25,8 +25,8 @@ struct ChannelState {
 bool on_grid(const Prepared& p, std::size_t i, int stride)
 {
     if (stride <= 1) return true;
-    const std::size_t x = i % std::size_t(p.width), y = i / std::size_t(p.width);
-    return x % std::size_t(stride) == 0 && y % std::size_t(stride) == 0;
+    const int x = int(i % std::size_t(p.width)) + p.x0, y = int(i / std::size_t(p.width)) + p.y0;
+    return x % stride == 0 && y % stride == 0;
 }
 
 NormalEquations accumulate(const ChannelState& st)

@@ -8,7 +8,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <facerelight/parallel.h>
+
+#include <algorithm>
 #include <chrono>
+#include <limits>
 
 namespace facerelight {
 namespace {
@@ -24,31 +28,118 @@ double ms_since(Clock::time_point t0)
 const char* kRGB[3] = {"R", "G", "B"};
 const char* kXYZ[3] = {"X", "Y", "Z"};
 
-// Solves lighting + albedo for one face whose normals and mask are already in `out`, and writes
-// albedo, shading, confidence, facerelight:sh and facerelight:shCondition. Returns the result.
-AlbedoResult solve_face(Image& out, int face, const PhotoPlanes& planes,
-                        const DecomposeOptions& options)
+// The part of the frame a face's solve works on: image box and row-major planes of it.
+struct FaceCrop {
+    Box2i box;  // image coordinates
+    const float* normal[3] = {nullptr, nullptr, nullptr};
+    const float* mask = nullptr;
+    std::size_t count() const { return std::size_t(box.width()) * std::size_t(box.height()); }
+};
+
+/// Rows of `box` of a full-frame plane (`image_width` wide) into a row-major copy.
+std::shared_ptr<float> copy_box(const float* full, int image_width, const Box2i& box)
 {
-    const aov::FaceLayers g = aov::face_layers(out, face, aov::kNormals | aov::kMask);
+    const std::size_t w = std::size_t(box.width());
+    std::shared_ptr<float> out = allocate_pixels(w * std::size_t(box.height()));
+    float* dst = out.get();
+    parallel_for(box.ymin, box.ymax + 1, 64, [&](std::int64_t y0, std::int64_t y1) {
+        for (std::int64_t y = y0; y < y1; ++y)
+            std::copy_n(full + std::size_t(y) * std::size_t(image_width) + std::size_t(box.xmin), w,
+                        dst + std::size_t(y - box.ymin) * w);
+    });
+    return out;
+}
+
+/// A row-major plane of `box` into the full-frame plane `full` (`image_width` wide).
+void paste_box(float* full, int image_width, const float* crop, const Box2i& box)
+{
+    const std::size_t w = std::size_t(box.width());
+    parallel_for(box.ymin, box.ymax + 1, 64, [&](std::int64_t y0, std::int64_t y1) {
+        for (std::int64_t y = y0; y < y1; ++y)
+            std::copy_n(crop + std::size_t(y - box.ymin) * w, w,
+                        full + std::size_t(y) * std::size_t(image_width) + std::size_t(box.xmin));
+    });
+}
+
+// Solves lighting + albedo for one face on `crop` (which holds every pixel of its mask) and
+// writes albedo, shading, confidence, facerelight:sh and facerelight:shCondition. Outside the
+// crop the layers are 0, and are never written (Image::add_channel with 0: untouched pages).
+AlbedoResult solve_face(Image& out, int face, const PhotoPlanes& planes,
+                        const DecomposeOptions& options, const FaceCrop& crop)
+{
+    const int width = out.width();
+    const std::size_t n = crop.count();
     AlbedoInputs in;
+    std::shared_ptr<float> rgb[3];
     for (int c = 0; c < 3; ++c) {
-        in.rgb[c] = planes.rgb[c];
-        in.normal[c] = g.normal[c];
+        rgb[c] = c > 0 && planes.rgb[c] == planes.rgb[0] ? rgb[0]
+                                                         : copy_box(planes.rgb[c], width, crop.box);
+        in.rgb[c] = rgb[c].get();
+        in.normal[c] = crop.normal[c];
     }
-    in.mask = g.mask;
-    in.count = out.pixel_count();
-    in.width = out.width();
-    in.height = out.height();
+    in.mask = crop.mask;
+    in.count = n;
+    in.width = crop.box.width();
+    in.height = crop.box.height();
+    in.x0 = crop.box.xmin;
+    in.y0 = crop.box.ymin;
     AlbedoOutputs dst;
+    std::shared_ptr<float> planes_out[7];
+    for (auto& p : planes_out) p = allocate_pixels(n);
     for (int c = 0; c < 3; ++c) {
-        dst.albedo[c] = out.add_channel(aov::channel(face, "albedo", kRGB[c]), PixelType::Half);
-        dst.shading[c] = out.add_channel(aov::channel(face, "shading", kRGB[c]), PixelType::Half);
+        dst.albedo[c] = planes_out[c].get();
+        dst.shading[c] = planes_out[3 + c].get();
     }
-    dst.confidence = out.add_channel(aov::channel(face, "confidence", "Y"), PixelType::Half);
+    dst.confidence = planes_out[6].get();
     const AlbedoResult r = estimate_albedo(dst, in, options.albedo);
+    for (int c = 0; c < 3; ++c) {
+        paste_box(out.add_channel(aov::channel(face, "albedo", kRGB[c]), PixelType::Half), width,
+                  dst.albedo[c], crop.box);
+        paste_box(out.add_channel(aov::channel(face, "shading", kRGB[c]), PixelType::Half), width,
+                  dst.shading[c], crop.box);
+    }
+    paste_box(out.add_channel(aov::channel(face, "confidence", "Y"), PixelType::Half), width,
+              dst.confidence, crop.box);
     aov::set_sh(out, face, r.light);
     out.metadata().set_float(aov::attribute(face, "shCondition"), float(r.worst_condition));
     return r;
+}
+
+/// Bounding box of the pixels with mask > 0 (empty when there are none).
+Box2i matte_box(const aov::FaceLayers& g, int width, int height)
+{
+    struct Rows {
+        int xmin = std::numeric_limits<int>::max(), xmax = -1, ymin = -1, ymax = -1;
+    };
+    const Rows r = parallel_reduce(
+        0, height, 64, Rows{},
+        [&](std::int64_t y0, std::int64_t y1) {
+            Rows k;
+            for (std::int64_t y = y0; y < y1; ++y) {
+                const float* m = g.mask + std::size_t(y) * std::size_t(width);
+                int a = -1, b = -1;
+                for (int x = 0; x < width; ++x)
+                    if (m[x] > 0.0f) {
+                        if (a < 0) a = x;
+                        b = x;
+                    }
+                if (a < 0) continue;
+                k.xmin = std::min(k.xmin, a);
+                k.xmax = std::max(k.xmax, b);
+                if (k.ymin < 0) k.ymin = int(y);
+                k.ymax = int(y);
+            }
+            return k;
+        },
+        [](Rows& acc, const Rows& k) {
+            if (k.ymin < 0) return;
+            acc.xmin = std::min(acc.xmin, k.xmin);
+            acc.xmax = std::max(acc.xmax, k.xmax);
+            if (acc.ymin < 0) acc.ymin = k.ymin;
+            acc.ymax = k.ymax;
+        });
+    if (r.ymin < 0) return {};
+    return {r.xmin, r.ymin, r.xmax, r.ymax};
 }
 
 Json albedo_json(const AlbedoResult& r, const DecomposeOptions& options)
@@ -123,21 +214,44 @@ Image begin_aov_image(const Image& photo, const PhotoPlanes& planes, const Color
     return out;
 }
 
-void write_face(Image& out, int face, const PhotoPlanes& planes, RasterResult&& raster,
+void write_face(Image& out, int face, const PhotoPlanes& planes, const RasterResult& raster,
                 const FitResult& fit, const Landmarks& landmarks, const DecomposeOptions& options,
                 const FaceModel& model, FaceStageTimes times)
 {
-    out.add_channel(aov::channel(face, "N", "X"), PixelType::Half, std::move(raster.normal_x));
-    out.add_channel(aov::channel(face, "N", "Y"), PixelType::Half, std::move(raster.normal_y));
-    out.add_channel(aov::channel(face, "N", "Z"), PixelType::Half, std::move(raster.normal_z));
-    out.add_channel(aov::channel(face, "P", "X"), PixelType::Float, std::move(raster.position_x));
-    out.add_channel(aov::channel(face, "P", "Y"), PixelType::Float, std::move(raster.position_y));
-    out.add_channel(aov::channel(face, "P", "Z"), PixelType::Float, std::move(raster.position_z));
-    out.add_channel(aov::channel(face, "Z", ""), PixelType::Float, std::move(raster.depth));
-    out.add_channel(aov::channel(face, "mask", "A"), PixelType::Half, std::move(raster.mask));
+    // The raster covers the face's region only: the full-frame layers are their outside value
+    // (0, or kRasterFarDepth for Z) with the region pasted in.
+    const Box2i box{raster.x0, raster.y0, raster.x0 + raster.width - 1,
+                    raster.y0 + raster.height - 1};
+    const int width = out.width();
+    struct Layer {
+        const char* layer;
+        const char* comp;
+        PixelType type;
+        const std::vector<float>* pixels;
+        float outside;
+    };
+    const Layer layers[] = {
+        {"N", "X", PixelType::Half, &raster.normal_x, 0.0f},
+        {"N", "Y", PixelType::Half, &raster.normal_y, 0.0f},
+        {"N", "Z", PixelType::Half, &raster.normal_z, 0.0f},
+        {"P", "X", PixelType::Float, &raster.position_x, 0.0f},
+        {"P", "Y", PixelType::Float, &raster.position_y, 0.0f},
+        {"P", "Z", PixelType::Float, &raster.position_z, 0.0f},
+        {"Z", "", PixelType::Float, &raster.depth, kRasterFarDepth},
+        {"mask", "A", PixelType::Half, &raster.mask, 0.0f},
+    };
+    for (const Layer& l : layers)
+        paste_box(out.add_channel(aov::channel(face, l.layer, l.comp), l.type, l.outside), width,
+                  l.pixels->data(), box);
 
     const auto t = Clock::now();
-    const AlbedoResult r = solve_face(out, face, planes, options);
+    FaceCrop crop;
+    crop.box = box;
+    crop.normal[0] = raster.normal_x.data();
+    crop.normal[1] = raster.normal_y.data();
+    crop.normal[2] = raster.normal_z.data();
+    crop.mask = raster.mask.data();
+    const AlbedoResult r = solve_face(out, face, planes, options, crop);
     times.solve = ms_since(t);
 
     Metadata& md = out.metadata();
@@ -193,7 +307,20 @@ void solve_on_geometry(Image& out, const PhotoPlanes& planes, const Image& geome
                 out.metadata().set(*attr);
             }
         const auto t = Clock::now();
-        const AlbedoResult r = solve_face(out, face, planes, options);
+        // The solve runs on the box of the face's matte (mask > 0, or a normal where there is
+        // no mask), as it does on a fresh decomposition.
+        const aov::FaceLayers g = aov::face_layers(out, face, aov::kNormals | aov::kMask);
+        FaceCrop crop;
+        crop.box = matte_box(g, out.width(), out.height());
+        std::shared_ptr<float> copies[4];
+        if (crop.box.empty()) crop.box = {0, 0, 0, 0};
+        for (int c = 0; c < 3; ++c) {
+            copies[c] = copy_box(g.normal[c], out.width(), crop.box);
+            crop.normal[c] = copies[c].get();
+        }
+        copies[3] = copy_box(g.mask, out.width(), crop.box);
+        crop.mask = copies[3].get();
+        const AlbedoResult r = solve_face(out, face, planes, options, crop);
         const double solve_ms = ms_since(t);
         Json j = Json::object();
         if (auto fit = out.metadata().get_string(aov::attribute(face, "fit"))) {

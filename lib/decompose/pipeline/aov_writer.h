@@ -32,9 +32,10 @@ PhotoPlanes photo_planes(const Image& photo);
 /// (plate attributes carried through), plus the file-level facerelight attributes.
 Image begin_aov_image(const Image& photo, const PhotoPlanes& planes, const ColorConfig& color);
 
-/// Solves lighting and albedo for one face on its rasterised geometry and writes all of that
-/// face's layers and attributes (face 1 unprefixed, face N as "faceN.").
-void write_face(Image& out, int face, const PhotoPlanes& planes, RasterResult&& raster,
+/// Solves lighting and albedo for one face on its rasterised geometry (a crop_to_roi raster that
+/// holds the whole face) and writes all of that face's layers and attributes (face 1
+/// unprefixed, face N as "faceN.").
+void write_face(Image& out, int face, const PhotoPlanes& planes, const RasterResult& raster,
                 const FitResult& fit, const Landmarks& landmarks, const DecomposeOptions& options,
                 const FaceModel& model, FaceStageTimes times);
 

@@ -184,6 +184,7 @@ Image Decomposer::decompose(const Image& photo, const ColorConfig& color,
         ro.height = height;
         ro.roi = face_roi(mesh, fit.camera, width, height);
         ro.coverage_samples = options.coverage_samples;
+        ro.crop_to_roi = true;
         if (ro.roi.empty())
             throw Error(name + ": the fitted face " + std::to_string(face) +
                         " lies outside the image");
@@ -192,7 +193,7 @@ Image Decomposer::decompose(const Image& photo, const ColorConfig& color,
         if (raster.bbox.empty())
             throw Error(name + ": the fitted face " + std::to_string(face) + " covers no pixel");
 
-        write_face(out, face, planes, std::move(raster), fit, faces[i], options, m_impl->model, ft);
+        write_face(out, face, planes, raster, fit, faces[i], options, m_impl->model, ft);
     }
     add_total_time(out, ms_since(t_total));
     return out;

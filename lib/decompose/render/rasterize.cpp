@@ -162,9 +162,29 @@ void write_outside(RasterResult& dst, std::size_t begin, std::size_t end)
     fill(dst.bary2, -1.0f);
 }
 
-/// Writes the band's rows of the full-frame buffers from its candidates.
+/// Writes the outside values to image rows [ya, yb) of `dst` (clipped to its rows).
+void write_outside_rows(RasterResult& dst, int ya, int yb)
+{
+    ya = std::max(ya, dst.y0);
+    yb = std::min(yb, dst.y0 + dst.height);
+    if (yb <= ya) return;
+    const std::size_t w = std::size_t(dst.width);
+    write_outside(dst, std::size_t(ya - dst.y0) * w, std::size_t(yb - dst.y0) * w);
+}
+
+/// Writes the outside values to image columns [xa, xb) of image row y (clipped to `dst`).
+void write_outside_span(RasterResult& dst, int y, int xa, int xb)
+{
+    xa = std::max(xa, dst.x0);
+    xb = std::min(xb, dst.x0 + dst.width);
+    if (xb <= xa) return;
+    const std::size_t row = std::size_t(y - dst.y0) * std::size_t(dst.width);
+    write_outside(dst, row + std::size_t(xa - dst.x0), row + std::size_t(xb - dst.x0));
+}
+
+/// Writes the band's rows of the result buffers from its candidates.
 BandStats resolve_band(RasterResult& dst, const BandBuffer& buf, const RasterSetup& setup,
-                       const SamplePattern& sp, float min_normal_z)
+                       const SamplePattern& sp, float min_normal_z, int image_height)
 {
     BandStats stats;
     const float inv_samples = 1.0f / float(sp.n * sp.n);
@@ -181,16 +201,17 @@ BandStats resolve_band(RasterResult& dst, const BandBuffer& buf, const RasterSet
     float* const b0 = dst.bary0.data();
     float* const b1 = dst.bary1.data();
     float* const b2 = dst.bary2.data();
+    const int right = dst.x0 + dst.width;  // one past the result's last column
     for (int yr = 0; yr < buf.rows; ++yr) {
         const int y = buf.y0 + yr;
-        const std::size_t row = std::size_t(y) * std::size_t(dst.width);
-        write_outside(dst, row, row + std::size_t(buf.x0));
-        write_outside(dst, row + std::size_t(buf.x0 + buf.width), row + std::size_t(dst.width));
-        const float pos_y = float(dst.height - 1 - y);
+        const std::size_t row = dst.index(buf.x0, y);
+        write_outside_span(dst, y, dst.x0, buf.x0);
+        write_outside_span(dst, y, buf.x0 + buf.width, right);
+        const float pos_y = float(image_height - 1 - y);
         int row_x0 = buf.width, row_x1 = -1;
         for (int xr = 0; xr < buf.width; ++xr) {
             const std::size_t q = std::size_t(yr) * std::size_t(buf.width) + std::size_t(xr);
-            const std::size_t p = row + std::size_t(buf.x0 + xr);
+            const std::size_t p = row + std::size_t(xr);
             const std::uint64_t cov = buf.coverage[q];
             if (!cov) {
                 nx[p] = ny[p] = nz[p] = px[p] = py[p] = pz[p] = mask[p] = 0.0f;
@@ -256,18 +277,17 @@ BandStats resolve_band(RasterResult& dst, const BandBuffer& buf, const RasterSet
 BandStats rasterize_band(RasterResult& dst, BandBuffer& buf, const RasterSetup& setup,
                          const SamplePattern& sp, const RasterOptions& options, int b)
 {
-    const std::size_t w = std::size_t(options.width);
     const int y0 = b * kBandRows, y1 = std::min(options.height, y0 + kBandRows) - 1;
     const std::int32_t first = setup.band_begin[std::size_t(b)],
                        last = setup.band_begin[std::size_t(b) + 1];
     const Box2i& region = setup.region;
     const int ry0 = std::max(y0, region.ymin), ry1 = std::min(y1, region.ymax);
     if (first == last || ry0 > ry1) {
-        write_outside(dst, std::size_t(y0) * w, std::size_t(y1 + 1) * w);
+        write_outside_rows(dst, y0, y1 + 1);
         return {};
     }
-    write_outside(dst, std::size_t(y0) * w, std::size_t(ry0) * w);
-    write_outside(dst, std::size_t(ry1 + 1) * w, std::size_t(y1 + 1) * w);
+    write_outside_rows(dst, y0, ry0);
+    write_outside_rows(dst, ry1 + 1, y1 + 1);
     // Only the columns the band's triangles can reach.
     int bx0 = region.xmax, bx1 = region.xmin;
     for (std::int32_t i = first; i < last; ++i) {
@@ -280,7 +300,7 @@ BandStats rasterize_band(RasterResult& dst, BandBuffer& buf, const RasterSetup& 
         const std::int32_t t = setup.band_list[std::size_t(i)];
         draw_triangle(buf, setup.triangles[std::size_t(t)], t, sp);
     }
-    return resolve_band(dst, buf, setup, sp, options.min_normal_z);
+    return resolve_band(dst, buf, setup, sp, options.min_normal_z, options.height);
 }
 
 /// This thread's band scratch, kept between calls. Not inlined, so that the band code works on a
@@ -322,9 +342,12 @@ void size_buffer(std::vector<T>& v, std::size_t n)
     v.resize(n);
 }
 
-void ensure_size(RasterResult& dst, int width, int height)
+void ensure_size(RasterResult& dst, const Box2i& area)
 {
+    const int width = area.empty() ? 0 : area.width(), height = area.empty() ? 0 : area.height();
     const std::size_t n = std::size_t(width) * std::size_t(height);
+    dst.x0 = area.xmin;
+    dst.y0 = area.ymin;
     dst.width = width;
     dst.height = height;
     for (auto* v : {&dst.normal_x, &dst.normal_y, &dst.normal_z, &dst.position_x, &dst.position_y,
@@ -345,7 +368,10 @@ void rasterize(RasterResult& dst, const Mesh& mesh, const Camera& camera,
     RasterSetup& setup = t_setup;
     render::setup_raster(setup, mesh, camera, options, kBandRows);
     const SamplePattern sp = render::make_sample_pattern(options.coverage_samples);
-    ensure_size(dst, options.width, options.height);
+    // The buffers: the whole frame, or with crop_to_roi the region (the frame when it is empty).
+    Box2i area{0, 0, options.width - 1, options.height - 1};
+    if (options.crop_to_roi && !setup.region.empty()) area = setup.region;
+    ensure_size(dst, area);
 
     const int nbands = int(setup.band_begin.size()) - 1;
     std::vector<BandStats> stats(static_cast<std::size_t>(nbands));

@@ -152,6 +152,10 @@ struct AlbedoInputs {
     const float* mask = nullptr;  // coverage in [0, 1]; nullptr: every pixel with a normal
     std::size_t count = 0;
     int width = 0, height = 0;
+    /// Image position of input pixel (0, 0) when the inputs are a crop of a larger image (e.g.
+    /// the face's box): the solve grid (`stride`) sits on image multiples of the stride, so a
+    /// crop that holds every pixel with mask > 0 solves on the same pixels as the whole frame.
+    int x0 = 0, y0 = 0;
 };
 
 /// Non-owning planar outputs (count floats each): albedo.R/G/B, shading.R/G/B, confidence.Y.

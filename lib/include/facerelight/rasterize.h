@@ -85,6 +85,11 @@ struct RasterOptions {
     /// Only pixels inside it are rasterised; every other pixel gets the outside values, so the
     /// work is proportional to the region, not the frame. Empty (the default) = the whole frame.
     Box2i roi;
+    /// Make the result cover only the region (frame ∩ roi) rather than the whole frame: its
+    /// width × height are the region's, (x0, y0) its top-left pixel in the image. Coordinates
+    /// (P.X, P.Y = height − 1 − y, bbox) stay those of the whole image. Saves filling the outside
+    /// of 12 full-frame buffers (a 9 MP frame is 432 MB) when the caller only needs the face.
+    bool crop_to_roi = false;
     /// Skip triangles that are clockwise as the viewer sees them.
     bool backface_culling = true;
     /// n: coverage is measured on n × n sub-samples per pixel (1 .. 8); 1 gives a binary mask
@@ -100,22 +105,28 @@ struct RasterOptions {
     float min_normal_z = 0.01f;
 };
 
-/// The rasterised AOVs, full frame (width × height, row-major, top row first).
+/// The rasterised AOVs, full frame (width × height, row-major, top row first), or with
+/// RasterOptions::crop_to_roi the region only, whose top-left pixel is image pixel (x0, y0).
 struct RasterResult {
     int width = 0;
     int height = 0;
+    int x0 = 0, y0 = 0;                                     // image position of buffer pixel (0, 0)
     std::vector<float> normal_x, normal_y, normal_z;        // N.X, N.Y, N.Z
     std::vector<float> position_x, position_y, position_z;  // P.X, P.Y, P.Z
     std::vector<float> depth;                               // Z
     std::vector<float> mask;                                // mask.A (coverage)
     std::vector<std::int32_t> triangle;                     // visible triangle, −1 outside
     std::vector<float> bary0, bary1, bary2;                 // barycentrics, −1 outside
-    /// Bounding box of the pixels with mask > 0 (empty when nothing is visible).
+    /// Bounding box of the pixels with mask > 0, image coordinates (empty when nothing is visible).
     Box2i bbox;
     /// max(P.Z) over the pixels with mask > 0 (0 when nothing is visible); Z = this + 1 − P.Z.
     float max_height = 0.0f;
 
-    std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width) + x; }
+    /// Buffer index of image pixel (x, y).
+    std::size_t index(int x, int y) const
+    {
+        return std::size_t(y - y0) * std::size_t(width) + std::size_t(x - x0);
+    }
 };
 
 /// Rasterises `mesh` (model space, mm; counter-clockwise front faces) under `camera` into `dst`,

@@ -259,3 +259,45 @@ TEST(RasterizeSphere, RegionOfInterestClipsWithoutChangingTheInside)
     rasterize(boxed, sphere(), sphere_camera(), o);
     test::expect_all_outside(boxed);
 }
+
+TEST(RasterizeSphere, CropToRoiGivesTheSamePixelsInTheRegionOnly)
+{
+    const RasterResult& full = sphere_result();
+    RasterOptions o = sphere_options();
+    // A box cutting through the disc (so the crop has covered and outside pixels) and reaching
+    // past the frame's right edge (the crop is clipped to the frame).
+    o.roi = {60, 40, kW + 20, 200};
+    o.crop_to_roi = true;
+    RasterResult crop;
+    rasterize(crop, sphere(), sphere_camera(), o);
+    ASSERT_EQ(crop.x0, 60);
+    ASSERT_EQ(crop.y0, 40);
+    ASSERT_EQ(crop.width, kW - 60);
+    ASSERT_EQ(crop.height, 161);
+    ASSERT_EQ(crop.mask.size(), std::size_t(crop.width) * std::size_t(crop.height));
+    RasterOptions ref = sphere_options();
+    ref.roi = o.roi;
+    const RasterResult clipped = rasterize(sphere(), sphere_camera(), ref);
+    EXPECT_EQ(crop.bbox, clipped.bbox);
+    EXPECT_EQ(crop.max_height, clipped.max_height);
+    int covered = 0;
+    for (int y = crop.y0; y < crop.y0 + crop.height; ++y)
+        for (int x = crop.x0; x < crop.x0 + crop.width; ++x) {
+            const std::size_t i = crop.index(x, y), j = clipped.index(x, y);
+            covered += crop.mask[i] > 0.0f;
+            ASSERT_EQ(crop.mask[i], clipped.mask[j]) << x << "," << y;
+            ASSERT_EQ(crop.normal_x[i], clipped.normal_x[j]);
+            ASSERT_EQ(crop.normal_z[i], clipped.normal_z[j]);
+            ASSERT_EQ(crop.position_x[i], clipped.position_x[j]);
+            ASSERT_EQ(crop.position_y[i], clipped.position_y[j]);
+            ASSERT_EQ(crop.position_z[i], clipped.position_z[j]);
+            ASSERT_EQ(crop.depth[i], clipped.depth[j]);
+            ASSERT_EQ(crop.triangle[i], clipped.triangle[j]);
+            ASSERT_EQ(crop.bary1[i], clipped.bary1[j]);
+        }
+    EXPECT_GT(covered, 10000);
+    // P.Y counts from the bottom of the whole image, not of the crop.
+    const std::size_t c = crop.index(128, 120);
+    ASSERT_GT(crop.mask[c], 0.0f);
+    EXPECT_EQ(crop.position_y[c], float(kH - 1 - 120));
+}
