@@ -22,3 +22,9 @@ add_subdirectory(yale)
 add_executable(bench_exr_write bench_exr_write.cpp)
 target_link_libraries(bench_exr_write PRIVATE facerelight_core benchmark::benchmark)
 target_compile_definitions(bench_exr_write PRIVATE FACERELIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# bench_kernels: SH shading beside a plain copy of the same buffers (its bandwidth bound), and
+# the lighting solve's normal-equation accumulation beside a plain read of its inputs.
+add_executable(bench_kernels bench_kernels.cpp)
+target_link_libraries(bench_kernels PRIVATE facerelight_decompose benchmark::benchmark)
+target_include_directories(bench_kernels PRIVATE ${PROJECT_SOURCE_DIR}/lib/decompose/albedo)

@@ -4,6 +4,8 @@
 
 #include <sys/resource.h>
 
+#include <ctime>
+
 namespace facerelight::bench {
 
 /// User + system CPU time of this process so far, in ms.
@@ -13,6 +15,14 @@ inline double process_cpu_ms()
     getrusage(RUSAGE_SELF, &u);
     return 1e3 * double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
            1e-3 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// The same from the process CPU-time clock (ns resolution, for short kernels).
+inline double process_cpu_clock_ms()
+{
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
 }
 
 }  // namespace facerelight::bench

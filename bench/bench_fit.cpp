@@ -2,9 +2,9 @@
 // shared .pts images, with eos v1.5.0's figures on this machine (shared/docs/ENVIRONMENT.md)
 // beside ours: time (low end of eos's range), RMS over the 50 mapped landmarks, pose.
 //
-//   ./build/bin/bench_fit [--benchmark_filter=…] [--lambda=9] [--eos-lambda=30]
+//   ./build/bin/bench_fit [--benchmark_filter=…] [--fits=11] [--lambda=9] [--eos-lambda=30]
 //
-// Counters: rms_px / eos_rms_px, time_ratio = our mean wall time per fit / eos's, yaw, pitch,
+// Counters: rms_px / eos_rms_px, time_ratio = our median wall time per fit / eos's, yaw, pitch,
 // roll and eos's. The data are found beside the source tree (../shared) or under
 // $FACERELIGHT_SHARED.
 #include <facerelight/face_model.h>
@@ -13,6 +13,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +23,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 using namespace facerelight;
 
@@ -66,6 +68,7 @@ Eigen::Matrix2Xf read_pts(const std::string& path)
 }
 
 FitOptions g_options;
+int g_fits = 0;  // --fits=N: exactly N fits per image (0: as many as Google Benchmark wants)
 
 struct Measured {
     double ms = 0;
@@ -89,22 +92,23 @@ void bench_fit(benchmark::State& state, const Case& c)
     const Eigen::Matrix2Xf landmarks = read_pts(shared_dir() + "/data/faces/" + c.name + ".pts");
     const FaceFitter& f = fitter();
     FitResult r;
-    double total_ms = 0.0;
-    std::int64_t n = 0;
+    std::vector<double> times;
     for (auto _ : state) {
         const auto t0 = std::chrono::steady_clock::now();
         r = f.fit(landmarks, c.width, c.height, g_options);
-        total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                        .count();
-        ++n;
+        times.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
         benchmark::DoNotOptimize(r.rms_px);
     }
-    const double mean_ms = total_ms / double(n);
+    // The median fit, as eos's figures are medians (robust to the other users of the machine).
+    std::sort(times.begin(), times.end());
+    const double median_ms = times[times.size() / 2];
     state.counters["rms_px"] = r.rms_px;
     state.counters["eos_rms_px"] = c.eos_rms;
-    state.counters["ms"] = mean_ms;
+    state.counters["ms"] = median_ms;
     state.counters["eos_ms"] = c.eos_ms;
-    state.counters["time_ratio"] = mean_ms / c.eos_ms;
+    state.counters["time_ratio"] = median_ms / c.eos_ms;
     state.counters["yaw"] = r.pose[0];
     state.counters["pitch"] = r.pose[1];
     state.counters["roll"] = r.pose[2];
@@ -115,7 +119,7 @@ void bench_fit(benchmark::State& state, const Case& c)
     state.counters["scale"] = r.camera.scale;
     state.counters["alpha_norm"] = r.shape.norm();
     state.counters["alpha_max"] = r.shape.cwiseAbs().maxCoeff();
-    g_measured[c.name] = {mean_ms, r};
+    g_measured[c.name] = {median_ms, r};
     std::ostringstream label;
     label << "stages ms: camera " << r.timings_ms.camera << " shape " << r.timings_ms.shape
           << " expr " << r.timings_ms.expression << " contour " << r.timings_ms.contour << " occl "
@@ -159,6 +163,8 @@ int main(int argc, char** argv)
             g_options.front_contour = false;
         } else if (std::strcmp(argv[i], "--no-expressions") == 0) {
             g_options.fit_expressions = false;
+        } else if (std::strncmp(argv[i], "--fits=", 7) == 0) {
+            g_fits = std::atoi(argv[i] + 7);
         } else if (std::strncmp(argv[i], "--iterations=", 13) == 0) {
             g_options.iterations = std::atoi(argv[i] + 13);
         } else {
@@ -173,9 +179,11 @@ int main(int argc, char** argv)
         std::cerr << "bench_fit: " << e.what() << "\n";
         return 1;
     }
-    for (const Case& c : kCases)
-        benchmark::RegisterBenchmark((std::string("fit/") + c.name).c_str(), bench_fit, c)
-            ->Unit(benchmark::kMillisecond);
+    for (const Case& c : kCases) {
+        auto* b = benchmark::RegisterBenchmark((std::string("fit/") + c.name).c_str(), bench_fit, c)
+                      ->Unit(benchmark::kMillisecond);
+        if (g_fits > 0) b->Iterations(g_fits);
+    }
     benchmark::RegisterBenchmark("fitter_setup", bench_fitter_setup)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("load_face_model", bench_load)->Unit(benchmark::kMillisecond);
     benchmark::Initialize(&argc, argv);
