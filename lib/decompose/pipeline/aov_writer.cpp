@@ -271,6 +271,7 @@ void write_face(Image& out, int face, const PhotoPlanes& planes, const RasterRes
     Json j = Json::parse(fit_json(fit, options.fit, model));
     j["fit_detail_ms"] = j["timings_ms"];
     j["timings_ms"] = {{"srgb", times.shared.srgb},
+                       {"predictor_load", times.shared.predictor_load},
                        {"detect", times.shared.detect},
                        {"landmarks", times.shared.landmarks},
                        {"fit", times.fit},

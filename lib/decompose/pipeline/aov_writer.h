@@ -18,7 +18,7 @@ struct PhotoPlanes {
 
 /// Times of the stages shared by all faces of one photo (ms).
 struct StageTimes {
-    double srgb = 0, detect = 0, landmarks = 0;
+    double srgb = 0, predictor_load = 0, detect = 0, landmarks = 0;
 };
 /// Times of one face's stages (ms).
 struct FaceStageTimes {

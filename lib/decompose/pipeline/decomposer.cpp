@@ -144,7 +144,9 @@ Image Decomposer::decompose(const Image& photo, const ColorConfig& color,
             photo.color_space().empty() ? color.working_space() : photo.color_space();
         const std::vector<std::uint8_t> srgb = to_srgb8(photo, color, from);
         times.srgb = ms_since(t);
+        t = Clock::now();
         const LandmarkDetector& detector = m_impl->landmark_detector();
+        times.predictor_load = ms_since(t);
         ImageView8 view;
         view.data = srgb.data();
         view.width = width;
