@@ -63,13 +63,17 @@ echo "== fit vs eos v1.5.0 (median of 11 fits, one thread; eos: low end of its r
 "$bin/bench_fit" --fits=11 --benchmark_filter='^fit/' 2>/dev/null | sed -n '/^image /,$p'
 
 # --- whole-process helpers --------------------------------------------------------------------
-# alternate NAME CMD...: runs CMDs in $rounds rounds (each round: every command once, in order)
-# and writes the hyperfine JSON of each round to $tmp/NAME.N.json.
+# alternate NAME CMD...: runs CMDs in $rounds rounds (each round: every command once, in order;
+# @R@ in a command becomes the round's number) and writes the hyperfine JSON of each round to
+# $tmp/NAME.N.json.
 alternate() {
   local name=$1; shift
-  local r
+  local r c
   for ((r = 0; r < rounds; r++)); do
-    hyperfine -N --runs 1 --style none --export-json "$tmp/$name.$r.json" "$@" >/dev/null 2>&1
+    local cmds=()
+    for c in "$@"; do cmds+=("${c//@R@/$r}"); done
+    hyperfine -N --runs 1 --style none --export-json "$tmp/$name.$r.json" "${cmds[@]}" \
+      >/dev/null 2>&1
   done
 }
 
@@ -111,30 +115,42 @@ echo "== decompose $(oiiotool --info "$tmp/photo.jpg" | sed 's/.*: *//') vs oiio
   "($rounds alternating rounds, medians)"
 alternate decompose \
   "oiiotool $tmp/photo.jpg -d half -o $tmp/photo.exr" \
-  "$fr -q $tmp/photo.jpg --decompose -o $tmp/aov.exr" \
+  "$fr -q $tmp/photo.jpg --decompose -o $tmp/aov.@R@.exr" \
   "$fr -q $tmp/photo.jpg --decompose" \
   "$fr -q $tmp/photo.jpg"
 medians decompose
 ratio_rows decompose "oiiotool -d half (peer)|facerelight --decompose -o|  without -o (no EXR write)|  read only (no decompose)"
 echo
-echo "  per stage (one run, ms; the process's stages from the medians above):"
-python3 - "$tmp/decompose.medians" "$(oiiotool --info -v "$tmp/aov.exr" | grep 'facerelight:fit:')" <<'PY'
-import json, re, sys
-rows = [tuple(map(float, l.split())) for l in open(sys.argv[1])]
-j = json.loads(re.search(r'facerelight:fit: "(.*)"$', sys.argv[2].strip()).group(1).replace('\\"', '"'))
-t = j["timings_ms"]
-full, nowrite, readonly = rows[1][0] * 1e3, rows[2][0] * 1e3, rows[3][0] * 1e3
-inner = t.get("total", 0.0)
+echo
+echo "  per stage (medians over the rounds of the in-process stage times, ms, wall clock):"
+for ((r = 0; r < rounds; r++)); do
+  oiiotool --info -v "$tmp/aov.$r.exr" | grep 'facerelight:fit:' >"$tmp/fit.$r.txt"
+done
+python3 - "$tmp" "$rounds" <<'PY'
+import json, re, statistics, sys
+tmp, rounds = sys.argv[1], int(sys.argv[2])
+rows = [tuple(map(float, l.split())) for l in open(f"{tmp}/decompose.medians")]
+stages = {}
+for r in range(rounds):
+    line = open(f"{tmp}/fit.{r}.txt").read().strip()
+    j = json.loads(re.search(r'facerelight:fit: "(.*)"$', line).group(1).replace('\\"', '"'))
+    for k, v in j["timings_ms"].items():
+        stages.setdefault(k, []).append(v)
+med = {k: statistics.median(v) for k, v in stages.items()}
 named = ["srgb", "predictor_load", "detect", "landmarks", "fit", "raster", "solve"]
 for k in named:
-    if k in t:
-        print(f"    {k:28s} {t[k]:9.1f}")
-rest = inner - sum(t.get(k, 0.0) for k in named)
-print(f"    {'other (layers, metadata)':28s} {rest:9.1f}")
-print(f"    {'decompose total (in process)':28s} {inner:9.1f}")
-print(f"    {'start + read photo':28s} {readonly:9.1f}   (process 'read only')")
-print(f"    {'model load + rest':28s} {nowrite - readonly - inner:9.1f}   (without -o - read only - total)")
-print(f"    {'EXR write':28s} {full - nowrite:9.1f}   (with -o - without -o)")
+    if k in med:
+        print(f"    {k:30s} {med[k]:9.1f}")
+inner = med.get("total", 0.0)
+print(f"    {'other (layers, metadata)':30s} {inner - sum(med.get(k, 0.0) for k in named):9.1f}")
+print(f"    {'decompose() total':30s} {inner:9.1f}")
+print("  per process step (differences of the medians above, ms):   wall      cpu")
+full, nowrite, readonly = rows[1], rows[2], rows[3]
+print(f"    {'start + read photo':30s} {readonly[0] * 1e3:9.1f} {readonly[1] * 1e3:8.1f}")
+print(f"    {'models + decompose':30s} {(nowrite[0] - readonly[0]) * 1e3:9.1f} "
+      f"{(nowrite[1] - readonly[1]) * 1e3:8.1f}")
+print(f"    {'EXR write (19 channels)':30s} {(full[0] - nowrite[0]) * 1e3:9.1f} "
+      f"{(full[1] - nowrite[1]) * 1e3:8.1f}")
 PY
 
 # --- 3. relight the 9 MP AOV EXR -------------------------------------------------------------
@@ -142,24 +158,27 @@ echo
 echo "== relight the 9 MP AOV EXR vs oiiotool --mulc 1 -d half ($rounds alternating rounds)"
 alternate relight \
   "oiiotool $tmp/aov.exr --mulc 1 -d half -o $tmp/copy.exr" \
-  "$fr -q $tmp/aov.exr --relight rembrandt -o $tmp/relit.exr"
+  "$fr -q $tmp/aov.exr --relight rembrandt -o $tmp/relit.exr" \
+  "$fr -q $tmp/aov.exr"
 medians relight
-ratio_rows relight "oiiotool --mulc 1 -d half (peer)|facerelight --relight rembrandt -o"
+ratio_rows relight "oiiotool --mulc 1 -d half (peer)|facerelight --relight rembrandt -o|  read only (no relight, no write)"
 
 # --- 4. kernels --------------------------------------------------------------------------------
 echo
 echo "== kernels (in process; ratio to the bound measured in the same iterations)"
 "$bin/bench_kernels" --benchmark_filter='ShShade/size:3000|NormalEquations/size:1024/threads:1' \
-  --benchmark_format=json 2>/dev/null | python3 -c '
+  --benchmark_format=json >"$tmp/kernels.json" 2>/dev/null
+python3 - "$tmp/kernels.json" <<'PY'
 import json, sys
-for b in json.load(sys.stdin)["benchmarks"]:
+for b in json.load(open(sys.argv[1]))["benchmarks"]:
     n = b["name"].replace("/real_time", "")
     if "shade_ms" in b:
-        print(f"  {n:38s} shade {b[\"shade_ms\"]:7.1f} ms  copy {b[\"copy_ms\"]:6.1f} ms  "
-              f"shade/copy wall {b[\"shade_over_copy\"]:.2f}  cpu {b[\"shade_over_copy_cpu\"]:.2f}")
+        print(f"  {n:38s} shade {b['shade_ms']:6.1f} ms  copy {b['copy_ms']:6.1f} ms  "
+              f"shade/copy: wall {b['shade_over_copy']:.2f}  cpu {b['shade_over_copy_cpu']:.2f}")
     else:
-        print(f"  {n:38s} accumulate {b[\"accumulate_ms\"]:6.1f} ms  read {b[\"read_ms\"]:5.1f} ms  "
-              f"{b[\"cpu_ns_per_px\"]:.1f} cpu ns/px")'
+        print(f"  {n:38s} accumulate {b['accumulate_ms']:6.1f} ms  read {b['read_ms']:5.1f} ms  "
+              f"{b['cpu_ns_per_px']:.1f} cpu ns/px")
+PY
 
 # --- 5. sequences ------------------------------------------------------------------------------
 echo

@@ -22,7 +22,10 @@ float srgb_encode(float v)
 std::uint8_t quantise(float v)
 {
     v = std::min(1.0f, std::max(0.0f, v));  // NaN becomes 0
-    return std::uint8_t(std::lround(v * 255.0f));
+    // lround(x) for x in [0, 255] without the library call: x − trunc(x) is exact there.
+    const float x = v * 255.0f;
+    const int r = int(x);
+    return std::uint8_t(r + (x - float(r) >= 0.5f ? 1 : 0));
 }
 
 }  // namespace

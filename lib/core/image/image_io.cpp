@@ -340,7 +340,9 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
                 oiio_type_of(c->type() == PixelType::Float ? PixelType::Float : PixelType::Half));
         }
         metadata_to_spec(image.metadata(), spec);
-        spec.attribute("compression", options.compression.empty() ? "zip" : options.compression);
+        // ZIP at zlib level 1 by default: a 19-channel 9 MP AOV file writes in ~30 % less CPU
+        // time than at OpenEXR's level 4 for a file ~6 % larger (bench_exr_write).
+        spec.attribute("compression", options.compression.empty() ? "zip:1" : options.compression);
     } else {
         spec.full_width = spec.width;
         spec.full_height = spec.height;

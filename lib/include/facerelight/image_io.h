@@ -40,7 +40,8 @@ FACERELIGHT_API Image read_image(const std::string& path, const ReadOptions& opt
                                  ImageFileInfo* info = nullptr);
 
 struct WriteOptions {
-    /// OpenEXR compression ("zip", "piz", "none", "dwaa", …); empty: ZIP (DESIGN §5).
+    /// OpenEXR compression ("zip", "piz", "none", "dwaa", "zip:4" = ZIP at zlib level 4, …);
+    /// empty: ZIP (DESIGN §5) at zlib level 1, the fastest to write.
     std::string compression;
     /// For non-EXR outputs: bits per sample (8 or 16); 0 = the format's default (8, or 16 for
     /// TIFF/PNG when the image came from a 16-bit file).
