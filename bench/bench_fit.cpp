@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -68,10 +69,20 @@ Eigen::Matrix2Xf read_pts(const std::string& path)
 }
 
 FitOptions g_options;
+
+/// CPU time of the calling thread (the fit runs on one thread): on a shared machine, what a
+/// fit costs without the time the other users hold the core.
+double thread_cpu_ms()
+{
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
 int g_fits = 0;  // --fits=N: exactly N fits per image (0: as many as Google Benchmark wants)
 
 struct Measured {
     double ms = 0;
+    double cpu_ms = 0;  // median thread CPU time of a fit
     FitResult result;
 };
 std::map<std::string, Measured> g_measured;
@@ -92,15 +103,19 @@ void bench_fit(benchmark::State& state, const Case& c)
     const Eigen::Matrix2Xf landmarks = read_pts(shared_dir() + "/data/faces/" + c.name + ".pts");
     const FaceFitter& f = fitter();
     FitResult r;
-    std::vector<double> times;
+    std::vector<double> times, cpu_times;
     for (auto _ : state) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = thread_cpu_ms();
         r = f.fit(landmarks, c.width, c.height, g_options);
+        cpu_times.push_back(thread_cpu_ms() - c0);
         times.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count());
         benchmark::DoNotOptimize(r.rms_px);
     }
+    std::sort(cpu_times.begin(), cpu_times.end());
+    const double median_cpu_ms = cpu_times[cpu_times.size() / 2];
     // The median fit, as eos's figures are medians (robust to the other users of the machine).
     std::sort(times.begin(), times.end());
     const double median_ms = times[times.size() / 2];
@@ -119,7 +134,8 @@ void bench_fit(benchmark::State& state, const Case& c)
     state.counters["scale"] = r.camera.scale;
     state.counters["alpha_norm"] = r.shape.norm();
     state.counters["alpha_max"] = r.shape.cwiseAbs().maxCoeff();
-    g_measured[c.name] = {median_ms, r};
+    state.counters["cpu_ms"] = median_cpu_ms;
+    g_measured[c.name] = {median_ms, median_cpu_ms, r};
     std::ostringstream label;
     label << "stages ms: camera " << r.timings_ms.camera << " shape " << r.timings_ms.shape
           << " expr " << r.timings_ms.expression << " contour " << r.timings_ms.contour << " occl "
@@ -190,8 +206,9 @@ int main(int argc, char** argv)
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     if (!g_measured.empty()) {
-        std::printf("\n%-18s %8s %8s %6s | %7s %7s | %-20s %-20s | %5s\n", "image", "ms", "eos ms",
-                    "ratio", "RMS px", "eos RMS", "pose (y, p, r)", "eos pose", "s");
+        std::printf("\n%-18s %8s %8s %8s %6s %6s | %7s %7s | %-20s %-20s | %5s\n", "image", "ms",
+                    "cpu ms", "eos ms", "ratio", "cpu r.", "RMS px", "eos RMS", "pose (y, p, r)",
+                    "eos pose", "s");
         for (const Case& c : kCases) {
             const auto it = g_measured.find(c.name);
             if (it == g_measured.end()) continue;
@@ -200,8 +217,9 @@ int main(int argc, char** argv)
             std::snprintf(ours, sizeof ours, "(%.1f, %.1f, %.1f)", r.pose[0], r.pose[1], r.pose[2]);
             std::snprintf(theirs, sizeof theirs, "(%.1f, %.1f, %.1f)", c.eos_pose[0], c.eos_pose[1],
                           c.eos_pose[2]);
-            std::printf("%-18s %8.2f %8.0f %6.3f | %7.2f %7.2f | %-20s %-20s | %5.2f\n", c.name,
-                        it->second.ms, c.eos_ms, it->second.ms / c.eos_ms, r.rms_px, c.eos_rms,
+            std::printf("%-18s %8.2f %8.2f %8.0f %6.3f %6.3f | %7.2f %7.2f | %-20s %-20s | %5.2f\n",
+                        c.name, it->second.ms, it->second.cpu_ms, c.eos_ms,
+                        it->second.ms / c.eos_ms, it->second.cpu_ms / c.eos_ms, r.rms_px, c.eos_rms,
                         ours, theirs, r.camera.scale);
         }
         std::printf("lambda %g %s, %d iterations; eos: lambda 30 (pixel form), 5 iterations\n",

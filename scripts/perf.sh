@@ -59,7 +59,7 @@ echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 # --- 1. fit ---------------------------------------------------------------------------------
 echo
-echo "== fit vs eos v1.5.0 (median of 11 fits, one thread; eos: low end of its range)"
+echo "== fit vs eos v1.5.0 (median of 11 fits, one thread: wall and thread CPU time; eos: low end of its range)"
 "$bin/bench_fit" --fits=11 --benchmark_filter='^fit/' 2>/dev/null | sed -n '/^image /,$p'
 
 # --- whole-process helpers --------------------------------------------------------------------
@@ -155,13 +155,18 @@ PY
 
 # --- 3. relight the 9 MP AOV EXR -------------------------------------------------------------
 echo
-echo "== relight the 9 MP AOV EXR vs oiiotool --mulc 1 -d half ($rounds alternating rounds)"
+# The peer takes ~4x longer here than the decompose peer: at most 3 rounds keep the script short.
+relight_rounds=$((rounds < 3 ? rounds : 3))
+echo "== relight the 9 MP AOV EXR vs oiiotool --mulc 1 -d half ($relight_rounds alternating rounds)"
+saved_rounds=$rounds
+rounds=$relight_rounds
 alternate relight \
   "oiiotool $tmp/aov.exr --mulc 1 -d half -o $tmp/copy.exr" \
   "$fr -q $tmp/aov.exr --relight rembrandt -o $tmp/relit.exr" \
   "$fr -q $tmp/aov.exr"
 medians relight
 ratio_rows relight "oiiotool --mulc 1 -d half (peer)|facerelight --relight rembrandt -o|  read only (no relight, no write)"
+rounds=$saved_rounds
 
 # --- 4. kernels --------------------------------------------------------------------------------
 echo
@@ -183,9 +188,10 @@ PY
 # --- 5. sequences ------------------------------------------------------------------------------
 echo
 echo "== sequence: per-frame cost with the models loaded once (frames 1-N in one process)"
-frames=6
-[ "$quick" = 1 ] && frames=4
-printf "  %-12s %10s %12s %14s\n" resolution "1 frame s" "$frames frames s" "per frame s"
+frames=5
+[ "$quick" = 1 ] && frames=3
+printf "  %-16s %10s %12s %16s %16s\n" resolution "1 frame s" "$frames frames s" "per frame wall s" \
+  "per frame cpu s"
 for size in 1024 2048 3000; do
   d="$tmp/seq$size"
   mkdir -p "$d"
@@ -198,8 +204,11 @@ for size in 1024 2048 3000; do
 import json, sys
 r = json.load(open(sys.argv[1]))["results"]
 one, many, n = r[0]["mean"], r[1]["mean"], int(sys.argv[3])
+cpu = [x["user"] + x["system"] for x in r]
 mp = int(sys.argv[2]) ** 2 / 1e6
-print(f"  {sys.argv[2] + '² (' + format(mp, '.1f') + ' MP)':12s} {one:10.2f} {many:12.2f} {(many - one) / (n - 1):14.2f}")
+label = f"{sys.argv[2]}² ({mp:.1f} MP)"
+print(f"  {label:16s} {one:10.2f} {many:12.2f} {(many - one) / (n - 1):16.2f} "
+      f"{(cpu[1] - cpu[0]) / (n - 1):16.2f}")
 PY
   rm -rf "$d"
 done

@@ -64,6 +64,11 @@ float from_bits(std::uint32_t u)
 // One row of the SH pass: dst_c += B(n)·L_c where the normal is not (0, 0, 0). Branch-free (an
 // integer mask keeps the old value outside the face, bit for bit), so the compiler vectorises
 // it; each pixel sees the same operations in the same order whatever the blocking.
+// An AVX2 clone where the CPU has it (Debian builds for plain x86-64); AVX2 has no FMA, so both
+// clones compute the same roundings.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void shade_sh_row(float* __restrict r, float* __restrict g, float* __restrict b,
                   const float* __restrict nx, const float* __restrict ny,
                   const float* __restrict nz, int n, const float* __restrict L)

@@ -25,6 +25,11 @@ float from_bits(std::uint32_t u)
 /// Pixels [0, n) of one block. Branch-free (the outside test is a bit mask), so the compiler
 /// vectorises it; every pixel sees the same operations in the same order as sh_basis followed
 /// by the row dot products, so the results do not depend on how the pixels are blocked.
+// An AVX2 clone where the CPU has it (Debian builds for plain x86-64); AVX2 has no FMA, so both
+// clones compute the same roundings.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void shade_block(float* __restrict r, float* __restrict g, float* __restrict b,
                  const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
                  std::int64_t n, const float* __restrict L)
