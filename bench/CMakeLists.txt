@@ -22,3 +22,15 @@ add_subdirectory(refine)
 
 # accuracy_sweep, synth_faces: what accuracy costs in time (scripts/accuracy.sh).
 add_subdirectory(accuracy)
+
+# bench_exr_write: writing a decomposition's 19-channel AOV EXR, beside the photo's 3 half
+# channels (what oiiotool -d half writes).
+add_executable(bench_exr_write bench_exr_write.cpp)
+target_link_libraries(bench_exr_write PRIVATE facerelight_core benchmark::benchmark)
+target_compile_definitions(bench_exr_write PRIVATE FACERELIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# bench_kernels: SH shading beside a plain copy of the same buffers (its bandwidth bound), and
+# the lighting solve's normal-equation accumulation beside a plain read of its inputs.
+add_executable(bench_kernels bench_kernels.cpp)
+target_link_libraries(bench_kernels PRIVATE facerelight_decompose benchmark::benchmark)
+target_include_directories(bench_kernels PRIVATE ${PROJECT_SOURCE_DIR}/lib/decompose/albedo)
