@@ -10,8 +10,13 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
+#include <array>
 #include <atomic>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
@@ -120,6 +125,119 @@ void metadata_to_spec(const Metadata& md, OIIO::ImageSpec& spec)
     }
 }
 
+// NaN → 0, ±Inf → ±limit (finite values are kept, however large). Returns the samples changed.
+std::size_t make_finite(float* v, std::size_t n, float limit)
+{
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const float x = v[i];
+        if (std::isnan(x)) {
+            v[i] = 0.0f;
+            ++changed;
+        } else if (std::isinf(x)) {
+            v[i] = std::copysign(limit, x);
+            ++changed;
+        }
+    }
+    return changed;
+}
+
+// Names of the float/double attributes with a NaN or Inf element.
+std::vector<std::string> non_finite_attributes(const Metadata& md)
+{
+    std::vector<std::string> names;
+    for (const auto& a : md.attributes()) {
+        const OIIO::TypeDesc t(a.type);
+        if (t.basetype != OIIO::TypeDesc::FLOAT && t.basetype != OIIO::TypeDesc::DOUBLE &&
+            t.basetype != OIIO::TypeDesc::HALF)
+            continue;
+        if (t.size() == 0 || a.bytes.size() != t.size()) continue;
+        const std::size_t n = t.numelements() * t.aggregate;
+        bool finite = true;
+        for (std::size_t i = 0; i < n && finite; ++i) {
+            if (t.basetype == OIIO::TypeDesc::DOUBLE) {
+                double d;
+                std::memcpy(&d, a.bytes.data() + 8 * i, 8);
+                finite = std::isfinite(d);
+            } else if (t.basetype == OIIO::TypeDesc::FLOAT) {
+                float f;
+                std::memcpy(&f, a.bytes.data() + 4 * i, 4);
+                finite = std::isfinite(f);
+            } else {
+                float f = 0.0f;
+                OIIO::convert_pixel_values(OIIO::TypeDesc::HALF, a.bytes.data() + 2 * i,
+                                           OIIO::TypeFloat, &f, 1);
+                finite = std::isfinite(f);
+            }
+        }
+        if (!finite) names.push_back(a.name);
+    }
+    return names;
+}
+
+// libpng reports a broken file by printing "libpng error: …" on stderr before OIIO sees the
+// error, which would break the one-line error contract (DESIGN §6). So a file that starts with
+// the PNG signature is walked chunk by chunk first (lengths within the file, CRCs, IHDR first,
+// IEND present): truncated or corrupt PNGs get our one-line message and never reach libpng.
+// Returns "" when the structure is sound (or the file is no PNG).
+std::string png_structure_problem(const std::string& path)
+{
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return {};
+    struct Closer {
+        std::FILE* f;
+        ~Closer() { std::fclose(f); }
+    } closer{f};
+    static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    unsigned char sig[8];
+    if (std::fread(sig, 1, 8, f) != 8 || std::memcmp(sig, kSignature, 8) != 0) return {};
+    static const auto table = [] {
+        std::array<std::uint32_t, 256> t{};
+        for (std::uint32_t n = 0; n < 256; ++n) {
+            std::uint32_t c = n;
+            for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xedb88320u ^ (c >> 1) : c >> 1;
+            t[n] = c;
+        }
+        return t;
+    }();
+    auto be32 = [](const unsigned char* b) {
+        return (std::uint32_t(b[0]) << 24) | (std::uint32_t(b[1]) << 16) |
+               (std::uint32_t(b[2]) << 8) | std::uint32_t(b[3]);
+    };
+    std::vector<unsigned char> buf(1 << 16);
+    long offset = 8;
+    for (bool first = true;; first = false) {
+        unsigned char head[8];
+        if (std::fread(head, 1, 8, f) != 8)
+            return "truncated PNG: the file ends at byte " + std::to_string(offset) +
+                   " without an IEND chunk";
+        const std::uint32_t length = be32(head);
+        const std::string type(reinterpret_cast<const char*>(head + 4), 4);
+        if (length > 0x7fffffffu)
+            return "corrupt PNG: chunk length " + std::to_string(length) + " at byte " +
+                   std::to_string(offset);
+        if (first && type != "IHDR") return "corrupt PNG: the first chunk is not IHDR";
+        std::uint32_t crc = 0xffffffffu;
+        for (char b : type) crc = table[(crc ^ static_cast<unsigned char>(b)) & 0xffu] ^ (crc >> 8);
+        for (std::uint32_t left = length; left > 0;) {
+            const std::size_t n = std::min<std::size_t>(left, buf.size());
+            if (std::fread(buf.data(), 1, n, f) != n)
+                return "truncated PNG: chunk " + type + " at byte " + std::to_string(offset) +
+                       " runs past the end of the file";
+            for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ buf[i]) & 0xffu] ^ (crc >> 8);
+            left -= std::uint32_t(n);
+        }
+        unsigned char stored[4];
+        if (std::fread(stored, 1, 4, f) != 4)
+            return "truncated PNG: chunk " + type + " at byte " + std::to_string(offset) +
+                   " runs past the end of the file";
+        if ((crc ^ 0xffffffffu) != be32(stored))
+            return "corrupt PNG: bad CRC in chunk " + type + " at byte " + std::to_string(offset);
+        offset += 12 + long(length);
+        if (type == "IEND") return {};
+    }
+}
+
 std::string temp_path_for(const fs::path& dest)
 {
     static std::atomic<int> counter{0};
@@ -154,6 +272,8 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error("cannot read " + path + ": no such file");
     if (fs::is_directory(path, ec)) throw Error("cannot read " + path + ": is a folder");
+    if (const std::string why = png_structure_problem(path); !why.empty())
+        throw Error("cannot read " + path + ": " + why);
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw Error("cannot read " + path + ": " + last_oiio_error("unknown format"));
     const OIIO::ImageSpec spec = in->spec();
@@ -168,6 +288,7 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
     if (spec.nchannels > 1024) throw Error("cannot read " + path + ": too many channels");
 
     Image img(spec.width, spec.height, spec.x, spec.y);
+    std::vector<std::size_t> non_finite(std::size_t(spec.nchannels), 0);
     img.set_display_window({spec.full_x, spec.full_y, spec.full_x + spec.full_width - 1,
                             spec.full_y + spec.full_height - 1});
     std::vector<float*> planes;
@@ -196,9 +317,33 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
             const float* src = band.data() + c;
             const std::size_t n = std::size_t(y1 - y0) * rowpix;
             for (std::size_t i = 0; i < n; ++i) dst[i] = src[i * std::size_t(nch)];
+            if (options.replace_non_finite)
+                non_finite[std::size_t(c)] += make_finite(dst, n, kHalfMax);
         }
     }
     in->close();
+    std::vector<std::string> warnings;
+    std::size_t replaced = 0;
+    std::string replaced_in;
+    for (int c = 0; c < nch; ++c)
+        if (non_finite[std::size_t(c)]) {
+            replaced += non_finite[std::size_t(c)];
+            replaced_in +=
+                (replaced_in.empty() ? "" : ", ") + img.channels()[std::size_t(c)].name();
+        }
+    if (replaced)
+        warnings.push_back(path + ": " + std::to_string(replaced) + " non-finite samples in " +
+                           replaced_in + " replaced (NaN -> 0, +-Inf -> +-65504)");
+    if (options.replace_non_finite) {
+        std::string dropped;
+        for (const std::string& name : non_finite_attributes(img.metadata())) {
+            img.metadata().erase(name);
+            dropped += (dropped.empty() ? "" : ", ") + name;
+        }
+        if (!dropped.empty())
+            warnings.push_back(path + ": attribute(s) " + dropped +
+                               " dropped: they hold a NaN or an Inf");
+    }
 
     if (info) {
         info->format = in->format_name();
@@ -210,13 +355,16 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
         info->data_window = img.data_window();
         info->display_window = img.display_window();
         info->pixel_aspect = spec.get_float_attribute("PixelAspectRatio", 1.0f);
+        info->non_finite_samples = replaced;
+        info->warnings = std::move(warnings);
     }
     img.set_source_path(path);
     return img;
 }
 
-void write_image(const std::string& path, const Image& image, const WriteOptions& options)
+WriteReport write_image(const std::string& path, const Image& image, const WriteOptions& options)
 {
+    WriteReport report;
     for (const auto& p : options.protected_paths)
         if (same_file(p, path))
             throw Error("refusing to write " + path + ": it is one of this command's inputs");
@@ -299,13 +447,32 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
     }
     std::vector<float> band(std::size_t(kBandRows) * image.width() * nch);
     const std::size_t rowpix = std::size_t(image.width());
+    struct Counts {
+        std::size_t nan = 0, clamped = 0;
+    };
+    std::vector<Counts> counts(static_cast<std::size_t>(nch));
     for (int y0 = 0; y0 < image.height(); y0 += kBandRows) {
         const int y1 = std::min(image.height(), y0 + kBandRows);
         const std::size_t n = std::size_t(y1 - y0) * rowpix;
         for (int c = 0; c < nch; ++c) {
             const float* src = chans[std::size_t(c)]->data() + std::size_t(y0) * rowpix;
             float* dst = band.data() + c;
-            for (std::size_t i = 0; i < n; ++i) dst[i * std::size_t(nch)] = src[i];
+            // Every written sample is finite (DESIGN §5): half has an Inf that a value above
+            // 65504 would become; clamp instead, and write NaN as 0.
+            const float limit =
+                !exr || spec.channelformat(c) == OIIO::TypeDesc::HALF ? kHalfMax : FLT_MAX;
+            Counts& k = counts[std::size_t(c)];
+            for (std::size_t i = 0; i < n; ++i) {
+                float v = src[i];
+                if (std::isnan(v)) {
+                    v = 0.0f;
+                    ++k.nan;
+                } else if (std::fabs(v) > limit) {
+                    v = std::copysign(limit, v);
+                    ++k.clamped;
+                }
+                dst[i * std::size_t(nch)] = v;
+            }
         }
         if (!out->write_scanlines(spec.y + y0, spec.y + y1, 0, OIIO::TypeFloat, band.data())) {
             std::string e = out->geterror();
@@ -325,6 +492,24 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
         fs::remove(tmp, rm);
         throw Error("cannot write " + path + ": " + ec.message());
     }
+    std::string clamped_in, nan_in;
+    for (int c = 0; c < nch; ++c) {
+        const Counts& k = counts[std::size_t(c)];
+        report.clamped_samples += k.clamped;
+        report.nan_samples += k.nan;
+        if (k.clamped)
+            clamped_in += (clamped_in.empty() ? "" : ", ") + chans[std::size_t(c)]->name();
+        if (k.nan) nan_in += (nan_in.empty() ? "" : ", ") + chans[std::size_t(c)]->name();
+    }
+    if (report.clamped_samples)
+        report.warnings.push_back(path + ": " + std::to_string(report.clamped_samples) +
+                                  " samples of " + clamped_in +
+                                  " beyond the largest finite value of their type clamped "
+                                  "(half: +-65504)");
+    if (report.nan_samples)
+        report.warnings.push_back(path + ": " + std::to_string(report.nan_samples) +
+                                  " NaN samples of " + nan_in + " written as 0");
+    return report;
 }
 
 }  // namespace facerelight

@@ -2,25 +2,44 @@
 //
 // read_image() loads any format OIIO reads (JPEG, PNG, TIFF, PGM, GIF, HDR, OpenEXR, …) into an
 // Image of float channels named as in the file, with every header attribute in its Metadata.
-// Pixel values are those stored in the file (no colour conversion here: see color.h).
+// Pixel values are those stored in the file (no colour conversion here: see color.h), except that
+// by default non-finite samples are made finite (NaN → 0, ±Inf → ±kHalfMax) and numeric
+// attributes holding a NaN or an Inf are dropped, each reported in ImageFileInfo::warnings: the AOV
+// contract (DESIGN §5) is "finite everywhere", and one NaN in a normal or a pixel would otherwise
+// spread through every solve and filter that reads it. A header whose width × height exceeds
+// ReadOptions::max_pixels is refused before any pixel memory is allocated.
 //
 // write_image() writes atomically: the file is written under a temporary name in the destination
 // folder and renamed over the destination only when complete, so a failed write never leaves a
 // partial file. OpenEXR files get every channel with its own pixel type (half/float) and every
-// attribute; other formats receive R,G,B(,A) quantised to the requested bit depth.
+// attribute; other formats receive R,G,B(,A) quantised to the requested bit depth. Values that a
+// half channel cannot hold are clamped to ±kHalfMax (65504) instead of becoming ±Inf, and NaN is
+// written as 0, with a warning in the returned WriteReport (float channels: NaN → 0, ±Inf →
+// ±FLT_MAX), so that every written sample is finite.
 #pragma once
 
 #include <facerelight/export.h>
 #include <facerelight/image.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace facerelight {
 
+/// The largest finite value of a half-float (OpenEXR half) sample.
+inline constexpr float kHalfMax = 65504.0f;
+
+/// The default pixel limit of read_image: 2^28 = 268,435,456 pixels (e.g. 16384 × 16384); a
+/// 3-channel image of that size takes 3 GiB as planar floats.
+inline constexpr std::int64_t kDefaultMaxPixels = std::int64_t(1) << 28;
+
 struct ReadOptions {
     /// Refuse images with more pixels than this before allocating (hostile headers).
-    std::int64_t max_pixels = std::int64_t(1) << 28;  // 268 M pixels
+    std::int64_t max_pixels = kDefaultMaxPixels;
+    /// NaN samples → 0, ±Inf → ±kHalfMax; numeric attributes with a non-finite value dropped.
+    bool replace_non_finite = true;
 };
 
 /// Facts about a file read from its header only.
@@ -32,6 +51,10 @@ struct ImageFileInfo {
     int nchannels = 0;
     Box2i data_window, display_window;
     float pixel_aspect = 1.0f;
+    /// Samples that replace_non_finite changed, and one line per change made to the file's
+    /// content ("face.exr: 12 non-finite samples in N.X, P.Z replaced (NaN → 0, ±Inf → ±65504)").
+    std::size_t non_finite_samples = 0;
+    std::vector<std::string> warnings;
 };
 
 /// Reads `path`. Throws Error ("cannot read photo.jpg: …") on a missing, unreadable, truncated or
@@ -49,9 +72,16 @@ struct WriteOptions {
     std::vector<std::string> protected_paths;
 };
 
+/// What write_image changed so that every written sample is finite.
+struct WriteReport {
+    std::size_t clamped_samples = 0;    // |v| > kHalfMax in a half channel (or Inf in a float one)
+    std::size_t nan_samples = 0;        // NaN written as 0
+    std::vector<std::string> warnings;  // one line per kind of change, naming the channels
+};
+
 /// Writes `image` to `path` atomically. Throws Error on failure (nothing is left behind).
-FACERELIGHT_API void write_image(const std::string& path, const Image& image,
-                                 const WriteOptions& options = {});
+FACERELIGHT_API WriteReport write_image(const std::string& path, const Image& image,
+                                        const WriteOptions& options = {});
 
 /// True for file names whose format is OpenEXR (by extension).
 FACERELIGHT_API bool is_exr_path(const std::string& path);
