@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cfloat>
 
 namespace facerelight::relight_detail {
 namespace {
@@ -60,7 +61,11 @@ void composite(float* const rgb_out[3], float* const shading_out[3], const Compo
     float guard[3] = {0.0f, 0.0f, 0.0f};
     if (ratio) {
         const std::array<double, 3> m = mean_source_shading(f);
-        for (int c = 0; c < 3; ++c) guard[c] = float(double(in.ratio_guard) * m[std::size_t(c)]);
+        for (int c = 0; c < 3; ++c) {
+            // A face whose mean source shading is ≤ 0 is relit in the albedo mode (guard 0).
+            const float g = float(double(in.ratio_guard) * m[std::size_t(c)]);
+            guard[c] = g > 0.0f ? std::max(g, kMinRatioGuard) : 0.0f;
+        }
     }
     const aov::FaceLayers& src = f.layers;
     parallel_for(0, f.height, 8, [&](std::int64_t j0, std::int64_t j1) {
@@ -89,7 +94,8 @@ void composite(float* const rgb_out[3], float* const shading_out[3], const Compo
                         }
                     }
                     if (has_spec) relit += a * L.specular[c][k];
-                    relit = std::max(relit, 0.0f);
+                    // NaN fails the comparison and becomes 0; +Inf stops at FLT_MAX.
+                    relit = relit >= 0.0f ? std::min(relit, FLT_MAX) : 0.0f;
                     const float in_c = src.rgb[c][g];
                     rgb_out[c][g] = (1.0f - w) * in_c + w * relit;
                 }

@@ -33,11 +33,16 @@
 // Modes (per channel c, A the alpha, ρ the albedo, I the beauty, s_old the shading layer):
 //   albedo  relit = A·ρ·s_new                                        (the thesis: I = ρ_e·B·L)
 //   ratio   relit = α·I·s_new / max(s_old, g/2) + (1 − α)·A·ρ·s_new,
-//           α = smoothstep(g/2, g, s_old), g = ratio_guard × mean of s_old over the face
+//           α = smoothstep(g/2, g, s_old), g = max(ratio_guard × mean of s_old over the face,
+//           kMinRatioGuard)
 //           — the division is trusted only where the source shading is well above zero and falls
 //           back smoothly to the albedo mode where it is small or negative (an unguarded ratio is
 //           2–5× worse than Algorithm 1 on Extended Yale B: docs/REFERENCE_FIGURES.md).
-// The relit colour is clamped at 0 (SH ringing can make s_new slightly negative).
+//           The absolute floor kMinRatioGuard (1e-4, shading units) keeps a file whose shading is
+//           ~0 everywhere (denormal, or 1e-30: a broken or hostile AOV, never a decomposition,
+//           whose shading has mean 1) from dividing by it: such a face is relit in the albedo mode.
+// The relit colour is clamped to [0, FLT_MAX] (SH ringing can make s_new slightly negative; a
+// NaN, which finite inputs cannot produce, would become 0).
 //
 // Compositing: w = strength × matte weight; out = (1 − w)·I + w·relit where w > 0, and the input
 // value, bit for bit, where w = 0 (strength 0 returns the input beauty exactly).
@@ -67,6 +72,9 @@
 
 namespace facerelight {
 
+/// Smallest source shading the ratio mode divides by (see "Modes" above).
+inline constexpr float kMinRatioGuard = 1e-4f;
+
 struct RelightOptions {
     std::optional<RelightMode> mode;  // nullopt: the scene's, else albedo
     std::optional<float> strength;    // [0, 1]; nullopt: the scene's, else 1
@@ -83,8 +91,9 @@ struct RelightOptions {
     bool use_key_side = true;  // apply the scene's key_side from facerelight:pose
     /// Scale the new light so that the bright part of the face (the 90th percentile of its
     /// diffuse SH luminance on the face's normals) is as bright as under the source lighting: a
-    /// style then changes the look of the light, not the exposure of the face. `exposure` applies on top. Off for physically given
-    /// scenes (DESIGN §7: a directional light of intensity k shows ρ·k on a facing surface).
+    /// style then changes the look of the light, not the exposure of the face. `exposure` applies
+    /// on top. Off for physically given scenes (DESIGN §7: a directional light of intensity k shows
+    /// ρ·k on a facing surface).
     bool match_exposure = false;
 };
 
@@ -122,9 +131,9 @@ struct CollapseError {
 };
 
 struct RelightResult {
-    RelightPlan plan;  // the passes run, with their measured times
+    RelightPlan plan;            // the passes run, with their measured times
     float exposure_gain = 1.0f;  // the gain match_exposure applied (1 when off)
-    ShLight light;     // the new facerelight:sh of the face (working space)
+    ShLight light;               // the new facerelight:sh of the face (working space)
     float feather_px = 0.0f;
     std::optional<CollapseError> collapse;  // with `exact`: SH-9 collapse vs exact shading
     std::vector<std::string> notes;         // e.g. how key_side was resolved
