@@ -25,7 +25,12 @@ DecomposeOptions parse_options(CommandContext& ctx)
     if (o.has("geometry")) {
         const std::string path = o.get("geometry");
         ctx.session().add_input_path(path);
-        d.geometry = std::make_shared<const Image>(read_image(path));
+        ReadOptions ro;
+        if (ctx.session().has_setting("max-pixels"))
+            ro.max_pixels = std::stoll(ctx.session().setting("max-pixels"));
+        ImageFileInfo info;
+        d.geometry = std::make_shared<const Image>(read_image(path, ro, &info));
+        for (const auto& w : info.warnings) ctx.session().warn(w);
     }
     const std::string method = o.get("albedo", "default");
     d.albedo.method = method == "default" ? AlbedoMethod::Robust : albedo_method_from_name(method);

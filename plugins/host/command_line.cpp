@@ -5,6 +5,7 @@
 #include <facerelight/error.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cstdlib>
 
 namespace facerelight::host {
@@ -238,6 +239,16 @@ CommandLine parse_command_line(const std::vector<std::string>& argv,
         if (t == "--frames") {
             g.frames = need(t);
             parse_frame_range(g.frames);  // validate now
+            continue;
+        }
+        if (t == "--max-pixels") {
+            const std::string& v = need(t);
+            char* end = nullptr;
+            errno = 0;
+            const long long n = std::strtoll(v.c_str(), &end, 10);
+            if (v.empty() || *end || errno == ERANGE || n < 1 || n > (1ll << 40))
+                throw Error("--max-pixels " + v + ": expected an integer in [1, 2^40]");
+            g.settings["max-pixels"] = std::to_string(n);
             continue;
         }
         if (t == "--model-dir") {

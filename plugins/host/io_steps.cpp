@@ -6,14 +6,24 @@
 #include <facerelight/image_io.h>
 
 #include <cmath>
+#include <string>
 
 namespace facerelight::host {
+
+ReadOptions read_options(const Session& session)
+{
+    ReadOptions o;
+    const std::string limit = session.setting("max-pixels");
+    if (!limit.empty()) o.max_pixels = std::stoll(limit);  // validated by the command line
+    return o;
+}
 
 std::shared_ptr<Image> read_input(Session& session, const Step& step, bool autocc)
 {
     const std::string& path = step.args[0];
     ImageFileInfo info;
-    auto img = std::make_shared<Image>(read_image(path, {}, &info));
+    auto img = std::make_shared<Image>(read_image(path, read_options(session), &info));
+    for (const auto& w : info.warnings) session.warn(w);
     if (std::fabs(info.pixel_aspect - 1.0f) > 1e-4f)
         throw Error(path + ": non-square pixels (pixelAspectRatio " +
                     std::to_string(info.pixel_aspect) + ") are not supported");
@@ -37,13 +47,15 @@ void write_output(Session& session, const Step& step, const Image& image,
     wo.bits = step.options.count("bits") ? std::stoi(step.options.at("bits")) : 0;
     wo.protected_paths = protected_paths;
     const bool exr = is_exr_path(path);
+    WriteReport report;
     if (exr) {
-        write_image(path, image, wo);
+        report = write_image(path, image, wo);
     } else {
         Image out = image;  // channels are shared until the display transform writes them
         prepare_for_output(out, session.color(), false);
-        write_image(path, out, wo);
+        report = write_image(path, out, wo);
     }
+    for (const auto& w : report.warnings) session.warn(w);
     session.info("wrote " + path);
 }
 

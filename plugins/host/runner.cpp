@@ -46,6 +46,19 @@ bool outputs_exist(const std::vector<Step>& steps)
     return any;
 }
 
+// VmRSS of this process in MB (Linux /proc/self/status); 0 where unavailable.
+double resident_mb()
+{
+    std::FILE* f = std::fopen("/proc/self/status", "r");
+    if (!f) return 0.0;
+    char line[256];
+    double kb = 0.0;
+    while (std::fgets(line, sizeof line, f))
+        if (std::sscanf(line, "VmRSS: %lf kB", &kb) == 1) break;
+    std::fclose(f);
+    return kb / 1024.0;
+}
+
 // Frame-by-frame bookkeeping: status lines, progress and failures, in frame-list order.
 class FrameReport {
 public:
@@ -53,7 +66,8 @@ public:
         : m_status_lines(g.farm_task || g.verbosity >= 2),
           m_tty(isatty(STDERR_FILENO) != 0),
           m_progress(g.verbosity >= 2 || (g.verbosity >= 1 && m_tty)),
-          m_total(total), m_t0(std::chrono::steady_clock::now())
+          m_total(total),
+          m_t0(std::chrono::steady_clock::now())
     {
     }
     void done(int frame, const std::string& status)
@@ -69,9 +83,11 @@ public:
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - m_t0).count();
             const double fps = s > 0 ? double(m_done) / s : 0.0;
             const double eta = fps > 0 ? double(m_total - m_done) / fps : 0.0;
-            // On a terminal the line is redrawn in place; in a log, one line per frame.
-            std::fprintf(stderr, "%sfacerelight: frame %zu/%zu (%d)  %.2f fps  ETA %.0f s%s",
-                         m_tty ? "\r" : "", m_done, m_total, frame, fps, eta,
+            // On a terminal the line is redrawn in place; in a log, one line per frame. The
+            // resident size shows whether a long sequence keeps memory flat.
+            std::fprintf(stderr,
+                         "%sfacerelight: frame %zu/%zu (%d)  %.2f fps  ETA %.0f s  rss %.1f MB%s",
+                         m_tty ? "\r" : "", m_done, m_total, frame, fps, eta, resident_mb(),
                          m_tty && m_done < m_total ? "   " : "\n");
         }
     }
@@ -93,27 +109,29 @@ void run_steps(Session& session, const std::vector<Step>& steps, const GlobalOpt
         if (s.kind == Step::Kind::Read) reads.push_back(s.args[0]);
     for (const auto& s : steps) {
         switch (s.kind) {
-        case Step::Kind::Read: stack.push_back(read_input(session, s, !globals.no_autocc)); break;
-        case Step::Kind::Write: {
-            if (stack.empty()) throw Error("-o " + s.args[0] + ": there is no image to write");
-            std::vector<std::string> protect = session.input_paths();
-            protect.insert(protect.end(), reads.begin(), reads.end());
-            write_output(session, s, *stack.back(), protect);
-            break;
-        }
-        case Step::Kind::Command: {
-            const CommandSpec& spec = s.command->spec;
-            if (int(stack.size()) < spec.inputs)
-                throw Error("--" + spec.name + " needs " + std::to_string(spec.inputs) +
-                            " image(s) before it on the command line, found " +
-                            std::to_string(stack.size()));
-            Options opts(s.options, spec.name);
-            CommandContext ctx(session, stack, opts, s.args);
-            std::string error;
-            if (s.command->invoke(ctx, &error) != 0)
-                throw Error(error.empty() ? "--" + spec.name + " failed" : one_line(error));
-            break;
-        }
+            case Step::Kind::Read:
+                stack.push_back(read_input(session, s, !globals.no_autocc));
+                break;
+            case Step::Kind::Write: {
+                if (stack.empty()) throw Error("-o " + s.args[0] + ": there is no image to write");
+                std::vector<std::string> protect = session.input_paths();
+                protect.insert(protect.end(), reads.begin(), reads.end());
+                write_output(session, s, *stack.back(), protect);
+                break;
+            }
+            case Step::Kind::Command: {
+                const CommandSpec& spec = s.command->spec;
+                if (int(stack.size()) < spec.inputs)
+                    throw Error("--" + spec.name + " needs " + std::to_string(spec.inputs) +
+                                " image(s) before it on the command line, found " +
+                                std::to_string(stack.size()));
+                Options opts(s.options, spec.name);
+                CommandContext ctx(session, stack, opts, s.args);
+                std::string error;
+                if (s.command->invoke(ctx, &error) != 0)
+                    throw Error(error.empty() ? "--" + spec.name + " failed" : one_line(error));
+                break;
+            }
         }
     }
 }

@@ -4,6 +4,7 @@
 #include "command_line.h"
 
 #include <facerelight/image.h>
+#include <facerelight/image_io.h>
 #include <facerelight/session.h>
 
 #include <memory>
@@ -11,6 +12,8 @@
 
 namespace facerelight::host {
 
+/// The read options of the session: --max-pixels (setting "max-pixels") or the default limit.
+ReadOptions read_options(const Session& session);
 /// Reads the image of a Read step: pixel-aspect check, input colour conversion (DESIGN §6).
 std::shared_ptr<Image> read_input(Session& session, const Step& step, bool autocc);
 /// Writes `image` for a Write step: display transform for 8/16-bit files (once), atomic write,

@@ -11,6 +11,7 @@
 #include <facerelight/aov.h>
 #include <facerelight/color.h>
 #include <facerelight/error.h>
+#include <facerelight/image_io.h>
 #include <facerelight/lighting.h>
 #include <facerelight/plugin.h>
 #include <facerelight/relight.h>
@@ -154,7 +155,12 @@ void run_relight_env(CommandContext& ctx)
 void run_relight_from(CommandContext& ctx)
 {
     ctx.session().add_input_path(ctx.arg(0));
-    const Image other = read_image(ctx.arg(0));
+    ReadOptions ro;
+    if (ctx.session().has_setting("max-pixels"))
+        ro.max_pixels = std::stoll(ctx.session().setting("max-pixels"));
+    ImageFileInfo info;
+    const Image other = read_image(ctx.arg(0), ro, &info);
+    for (const auto& w : info.warnings) ctx.session().warn(w);
     const int other_face = ctx.options().get_int("from-face", 1, 1, 1000);
     ShLight sh = aov::get_sh(other, other_face);
     // The other file's SH is in its working space; bring it into this image's.
