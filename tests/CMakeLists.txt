@@ -31,6 +31,7 @@ foreach(dir landmarks model fit render albedo pipeline)
 endforeach()
 add_subdirectory(plugins)
 add_subdirectory(cli)
+add_subdirectory(hardcases)
 
 add_test(NAME core COMMAND test_core)
 add_test(NAME decompose COMMAND test_decompose)
