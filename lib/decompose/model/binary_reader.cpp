@@ -2,6 +2,7 @@
 
 #include <facerelight/error.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -110,7 +111,9 @@ Eigen::MatrixXf BinaryReader::matrix(const char* what)
     }
     Eigen::MatrixXf m(rows, cols);
     read_bytes(m.data(), std::size_t(n) * 4, what);
-    if (!m.allFinite()) {
+    // Over the n stored values, not Eigen's allFinite(): that walks every column even when
+    // there are no rows, so a 0 x 2^31 header would spin for a minute (found by fuzz_face_model).
+    if (!std::all_of(m.data(), m.data() + n, [](float v) { return std::isfinite(v); })) {
         m_pos = at;
         fail(std::string(what) + " holds non-finite values");
     }
