@@ -238,6 +238,86 @@ std::string png_structure_problem(const std::string& path)
     }
 }
 
+// OpenEXR allocates what a header attribute claims before reading it (a 1.8 GB "opaque"
+// attribute in a 300-byte file, found by fuzz_aov_exr), and sizes its chunk offset tables from
+// the data window. So a file that starts with the EXR magic number has its headers walked first:
+// every attribute must fit in the file, and every part's data window must be non-empty and within
+// `max_pixels`. Returns "" when the headers are sound (or the file is no EXR).
+std::string exr_structure_problem(const std::string& path, std::int64_t max_pixels)
+{
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return {};
+    struct Closer {
+        std::FILE* f;
+        ~Closer() { std::fclose(f); }
+    } closer{f};
+    unsigned char head[8];
+    if (std::fread(head, 1, 8, f) != 8 || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 ||
+        head[3] != 0x01)
+        return {};
+    const bool multipart = (head[5] & 0x10) != 0;
+    std::error_code ec;
+    const std::int64_t file_size = std::int64_t(fs::file_size(path, ec));
+    if (ec) return {};
+    auto le32 = [](const unsigned char* b) {
+        return std::int32_t(std::uint32_t(b[0]) | (std::uint32_t(b[1]) << 8) |
+                            (std::uint32_t(b[2]) << 16) | (std::uint32_t(b[3]) << 24));
+    };
+    // A null-terminated string of at most 255 characters; false at the end of the file.
+    auto read_name = [f](std::string& out) {
+        out.clear();
+        for (int c; (c = std::fgetc(f)) != EOF;) {
+            if (c == 0) return true;
+            if (out.size() >= 255) return false;
+            out.push_back(char(c));
+        }
+        return false;
+    };
+    const std::string truncated = "truncated EXR: the file ends inside its header";
+    for (int part = 0;; ++part) {
+        std::string name, type;
+        if (!read_name(name)) return truncated;
+        if (name.empty()) {
+            if (part == 0) return "corrupt EXR: empty header";
+            return {};  // the empty header that ends a multi-part file's header list
+        }
+        for (; !name.empty();) {
+            if (!read_name(type)) return truncated;
+            unsigned char size_bytes[4];
+            if (std::fread(size_bytes, 1, 4, f) != 4) return truncated;
+            const std::int64_t size = le32(size_bytes);
+            const std::int64_t at = std::int64_t(std::ftell(f));
+            if (size < 0 || size > file_size - at)
+                return "corrupt EXR: header attribute '" + name + "' claims " +
+                       std::to_string(size) + " bytes at byte " + std::to_string(at) + " of a " +
+                       std::to_string(file_size) + "-byte file";
+            if (name == "dataWindow" && type == "box2i" && size == 16) {
+                unsigned char box[16];
+                if (std::fread(box, 1, 16, f) != 16) return truncated;
+                const std::int64_t w = std::int64_t(le32(box + 8)) - le32(box) + 1;
+                const std::int64_t h = std::int64_t(le32(box + 12)) - le32(box + 4) + 1;
+                if (w <= 0 || h <= 0) return "corrupt EXR: empty data window";
+                if (w > max_pixels / h)
+                    return std::to_string(w) + "x" + std::to_string(h) +
+                           " pixels is above the limit of " + std::to_string(max_pixels) +
+                           " pixels";
+            } else if (type == "chlist") {
+                // OpenEXR reads a channel list up to its empty name, whatever the size says.
+                std::string channel;
+                for (;;) {
+                    if (!read_name(channel)) return truncated;
+                    if (channel.empty()) break;
+                    if (std::fseek(f, 16, SEEK_CUR) != 0) return truncated;
+                }
+            } else if (std::fseek(f, long(size), SEEK_CUR) != 0) {
+                return truncated;
+            }
+            if (!read_name(name)) return truncated;
+        }
+        if (!multipart) return {};
+    }
+}
+
 std::string temp_path_for(const fs::path& dest)
 {
     static std::atomic<int> counter{0};
@@ -274,6 +354,8 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
     if (fs::is_directory(path, ec)) throw Error("cannot read " + path + ": is a folder");
     if (const std::string why = png_structure_problem(path); !why.empty())
         throw Error("cannot read " + path + ": " + why);
+    if (const std::string why = exr_structure_problem(path, options.max_pixels); !why.empty())
+        throw Error("cannot read " + path + ": " + why);
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw Error("cannot read " + path + ": " + last_oiio_error("unknown format"));
     const OIIO::ImageSpec spec = in->spec();
@@ -301,11 +383,27 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
     metadata_from_spec(spec, img.metadata());
 
     const int nch = spec.nchannels;
-    std::vector<float> band(std::size_t(kBandRows) * spec.width * nch);
-    for (int y0 = 0; y0 < spec.height; y0 += kBandRows) {
-        const int y1 = std::min(spec.height, y0 + kBandRows);
-        if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, nch, OIIO::TypeFloat,
-                                band.data()))
+    // Tiled files are read in whole rows of tiles: OIIO 2.4's read_scanlines on a tiled EXR
+    // dies of SIGFPE. A band may end at the image's end, tile-aligned or not.
+    const bool tiled = spec.tile_width > 0;
+    if (tiled && (spec.tile_height <= 0 || spec.tile_depth > 1))
+        throw Error("cannot read " + path + ": corrupt tile size");
+    const int band_rows =
+        tiled ? int(std::min<std::int64_t>(
+                    spec.height,
+                    std::max<std::int64_t>(
+                        1, (kBandRows + std::int64_t(spec.tile_height) - 1) / spec.tile_height) *
+                        spec.tile_height))
+              : kBandRows;
+    std::vector<float> band(std::size_t(band_rows) * spec.width * nch);
+    for (int y0 = 0; y0 < spec.height; y0 += band_rows) {
+        const int y1 = std::min(spec.height, y0 + band_rows);
+        const bool ok =
+            tiled ? in->read_tiles(0, 0, spec.x, spec.x + spec.width, spec.y + y0, spec.y + y1,
+                                   spec.z, spec.z + 1, 0, nch, OIIO::TypeFloat, band.data())
+                  : in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, nch, OIIO::TypeFloat,
+                                       band.data());
+        if (!ok)
             throw Error("cannot read " + path + ": " + [&] {
                 std::string e = in->geterror();
                 if (auto nl = e.find('\n'); nl != std::string::npos) e.resize(nl);
