@@ -32,6 +32,7 @@ endforeach()
 add_subdirectory(plugins)
 add_subdirectory(cli)
 add_subdirectory(hardcases)
+add_subdirectory(fuzz/replay)
 
 add_test(NAME core COMMAND test_core)
 add_test(NAME decompose COMMAND test_decompose)
