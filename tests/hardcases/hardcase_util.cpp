@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -158,7 +159,38 @@ Image decompose_twice(const Decomposer& d, const Image& photo, const DecomposeOp
     Image again = with_threads(1, [&] { return d.decompose(photo, color_config(), options); });
     EXPECT_TRUE(bit_identical(one, again)) << "two runs";
     EXPECT_TRUE(all_finite(one));
+    EXPECT_TRUE(conditioning_recorded(one, options.albedo.max_condition));
     return one;
+}
+
+::testing::AssertionResult conditioning_recorded(const Image& aov, double max_condition)
+{
+    const std::string albedo = fit_albedo_json(aov);
+    if (albedo.empty())
+        return ::testing::AssertionFailure() << "no albedo object in facerelight:fit";
+    const nlohmann::json a = nlohmann::json::parse(albedo);
+    if (!a.contains("condition") || !a["condition"].is_array() || a["condition"].empty())
+        return ::testing::AssertionFailure() << "no condition numbers recorded: " << albedo;
+    double worst = 1.0;
+    for (const auto& k : a["condition"]) {
+        if (!k.is_number() || !(k.get<double>() >= 1.0) || !std::isfinite(k.get<double>()))
+            return ::testing::AssertionFailure()
+                   << "condition number " << k.dump() << ": " << albedo;
+        worst = std::max(worst, k.get<double>());
+    }
+    const auto sh_condition = aov.metadata().get_float(aov::attribute(1, "shCondition"));
+    if (!sh_condition || !(*sh_condition >= 1.0f) || !std::isfinite(*sh_condition))
+        return ::testing::AssertionFailure() << "face1.shCondition missing or not >= 1";
+    if (worst > max_condition) {
+        const bool fallback = a.contains("fallback") && a["fallback"] == true;
+        const bool warned = a.contains("warning") && a["warning"].is_string() &&
+                            !a["warning"].get<std::string>().empty();
+        if (!fallback || !warned)
+            return ::testing::AssertionFailure()
+                   << "condition " << worst << " above " << max_condition
+                   << " without a fallback and a warning: " << albedo;
+    }
+    return ::testing::AssertionSuccess();
 }
 
 Image relight_twice(const Image& aov, const Scene& scene, const RelightOptions& options,

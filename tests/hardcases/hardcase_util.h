@@ -50,9 +50,14 @@ const Decomposer& shared_decomposer();
 /// An image file read and converted to the working space, as the host does.
 Image load_photo(const std::string& path);
 
-/// Decomposes `photo` with 1 and with 2 threads, expects the two results bit-identical (and
-/// all finite) and returns the first.
+/// Decomposes `photo` with 1 and with 2 threads and once more with 1, expects the three results
+/// bit-identical, all finite and their conditioning on record; returns the first.
 Image decompose_twice(const Decomposer& d, const Image& photo, const DecomposeOptions& options);
+/// The conditioning of face 1's lighting solve is on record (DESIGN §5): facerelight:fit's
+/// "albedo" object holds finite condition numbers ≥ 1, face1.shCondition is finite and ≥ 1, and
+/// where the worst condition exceeds `max_condition` a fallback was used and a warning written.
+/// decompose_twice checks this on every result.
+::testing::AssertionResult conditioning_recorded(const Image& aov, double max_condition);
 /// relight() with 1 and with 2 threads, expects bit-identical, finite results; returns the first.
 Image relight_twice(const Image& aov, const Scene& scene, const RelightOptions& options,
                     RelightResult* result = nullptr);
