@@ -12,8 +12,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <cfloat>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -129,6 +133,199 @@ void metadata_to_spec(const Metadata& md, OIIO::ImageSpec& spec)
     }
 }
 
+// NaN → 0, ±Inf → ±limit (finite values are kept, however large). Returns the samples changed.
+std::size_t make_finite(float* v, std::size_t n, float limit)
+{
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const float x = v[i];
+        if (std::isnan(x)) {
+            v[i] = 0.0f;
+            ++changed;
+        } else if (std::isinf(x)) {
+            v[i] = std::copysign(limit, x);
+            ++changed;
+        }
+    }
+    return changed;
+}
+
+// Names of the float/double attributes with a NaN or Inf element.
+std::vector<std::string> non_finite_attributes(const Metadata& md)
+{
+    std::vector<std::string> names;
+    for (const auto& a : md.attributes()) {
+        const OIIO::TypeDesc t(a.type);
+        if (t.basetype != OIIO::TypeDesc::FLOAT && t.basetype != OIIO::TypeDesc::DOUBLE &&
+            t.basetype != OIIO::TypeDesc::HALF)
+            continue;
+        if (t.size() == 0 || a.bytes.size() != t.size()) continue;
+        const std::size_t n = t.numelements() * t.aggregate;
+        bool finite = true;
+        for (std::size_t i = 0; i < n && finite; ++i) {
+            if (t.basetype == OIIO::TypeDesc::DOUBLE) {
+                double d;
+                std::memcpy(&d, a.bytes.data() + 8 * i, 8);
+                finite = std::isfinite(d);
+            } else if (t.basetype == OIIO::TypeDesc::FLOAT) {
+                float f;
+                std::memcpy(&f, a.bytes.data() + 4 * i, 4);
+                finite = std::isfinite(f);
+            } else {
+                float f = 0.0f;
+                OIIO::convert_pixel_values(OIIO::TypeDesc::HALF, a.bytes.data() + 2 * i,
+                                           OIIO::TypeFloat, &f, 1);
+                finite = std::isfinite(f);
+            }
+        }
+        if (!finite) names.push_back(a.name);
+    }
+    return names;
+}
+
+// libpng reports a broken file by printing "libpng error: …" on stderr before OIIO sees the
+// error, which would break the one-line error contract (DESIGN §6). So a file that starts with
+// the PNG signature is walked chunk by chunk first (lengths within the file, CRCs, IHDR first,
+// IEND present): truncated or corrupt PNGs get our one-line message and never reach libpng.
+// Returns "" when the structure is sound (or the file is no PNG).
+std::string png_structure_problem(const std::string& path)
+{
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return {};
+    struct Closer {
+        std::FILE* f;
+        ~Closer() { std::fclose(f); }
+    } closer{f};
+    static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    unsigned char sig[8];
+    if (std::fread(sig, 1, 8, f) != 8 || std::memcmp(sig, kSignature, 8) != 0) return {};
+    static const auto table = [] {
+        std::array<std::uint32_t, 256> t{};
+        for (std::uint32_t n = 0; n < 256; ++n) {
+            std::uint32_t c = n;
+            for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xedb88320u ^ (c >> 1) : c >> 1;
+            t[n] = c;
+        }
+        return t;
+    }();
+    auto be32 = [](const unsigned char* b) {
+        return (std::uint32_t(b[0]) << 24) | (std::uint32_t(b[1]) << 16) |
+               (std::uint32_t(b[2]) << 8) | std::uint32_t(b[3]);
+    };
+    std::vector<unsigned char> buf(1 << 16);
+    long offset = 8;
+    for (bool first = true;; first = false) {
+        unsigned char head[8];
+        if (std::fread(head, 1, 8, f) != 8)
+            return "truncated PNG: the file ends at byte " + std::to_string(offset) +
+                   " without an IEND chunk";
+        const std::uint32_t length = be32(head);
+        const std::string type(reinterpret_cast<const char*>(head + 4), 4);
+        if (length > 0x7fffffffu)
+            return "corrupt PNG: chunk length " + std::to_string(length) + " at byte " +
+                   std::to_string(offset);
+        if (first && type != "IHDR") return "corrupt PNG: the first chunk is not IHDR";
+        std::uint32_t crc = 0xffffffffu;
+        for (char b : type) crc = table[(crc ^ static_cast<unsigned char>(b)) & 0xffu] ^ (crc >> 8);
+        for (std::uint32_t left = length; left > 0;) {
+            const std::size_t n = std::min<std::size_t>(left, buf.size());
+            if (std::fread(buf.data(), 1, n, f) != n)
+                return "truncated PNG: chunk " + type + " at byte " + std::to_string(offset) +
+                       " runs past the end of the file";
+            for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ buf[i]) & 0xffu] ^ (crc >> 8);
+            left -= std::uint32_t(n);
+        }
+        unsigned char stored[4];
+        if (std::fread(stored, 1, 4, f) != 4)
+            return "truncated PNG: chunk " + type + " at byte " + std::to_string(offset) +
+                   " runs past the end of the file";
+        if ((crc ^ 0xffffffffu) != be32(stored))
+            return "corrupt PNG: bad CRC in chunk " + type + " at byte " + std::to_string(offset);
+        offset += 12 + long(length);
+        if (type == "IEND") return {};
+    }
+}
+
+// OpenEXR allocates what a header attribute claims before reading it (a 1.8 GB "opaque"
+// attribute in a 300-byte file, found by fuzz_aov_exr), and sizes its chunk offset tables from
+// the data window. So a file that starts with the EXR magic number has its headers walked first:
+// every attribute must fit in the file, and every part's data window must be non-empty and within
+// `max_pixels`. Returns "" when the headers are sound (or the file is no EXR).
+std::string exr_structure_problem(const std::string& path, std::int64_t max_pixels)
+{
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return {};
+    struct Closer {
+        std::FILE* f;
+        ~Closer() { std::fclose(f); }
+    } closer{f};
+    unsigned char head[8];
+    if (std::fread(head, 1, 8, f) != 8 || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 ||
+        head[3] != 0x01)
+        return {};
+    const bool multipart = (head[5] & 0x10) != 0;
+    std::error_code ec;
+    const std::int64_t file_size = std::int64_t(fs::file_size(path, ec));
+    if (ec) return {};
+    auto le32 = [](const unsigned char* b) {
+        return std::int32_t(std::uint32_t(b[0]) | (std::uint32_t(b[1]) << 8) |
+                            (std::uint32_t(b[2]) << 16) | (std::uint32_t(b[3]) << 24));
+    };
+    // A null-terminated string of at most 255 characters; false at the end of the file.
+    auto read_name = [f](std::string& out) {
+        out.clear();
+        for (int c; (c = std::fgetc(f)) != EOF;) {
+            if (c == 0) return true;
+            if (out.size() >= 255) return false;
+            out.push_back(char(c));
+        }
+        return false;
+    };
+    const std::string truncated = "truncated EXR: the file ends inside its header";
+    for (int part = 0;; ++part) {
+        std::string name, type;
+        if (!read_name(name)) return truncated;
+        if (name.empty()) {
+            if (part == 0) return "corrupt EXR: empty header";
+            return {};  // the empty header that ends a multi-part file's header list
+        }
+        for (; !name.empty();) {
+            if (!read_name(type)) return truncated;
+            unsigned char size_bytes[4];
+            if (std::fread(size_bytes, 1, 4, f) != 4) return truncated;
+            const std::int64_t size = le32(size_bytes);
+            const std::int64_t at = std::int64_t(std::ftell(f));
+            if (size < 0 || size > file_size - at)
+                return "corrupt EXR: header attribute '" + name + "' claims " +
+                       std::to_string(size) + " bytes at byte " + std::to_string(at) + " of a " +
+                       std::to_string(file_size) + "-byte file";
+            if (name == "dataWindow" && type == "box2i" && size == 16) {
+                unsigned char box[16];
+                if (std::fread(box, 1, 16, f) != 16) return truncated;
+                const std::int64_t w = std::int64_t(le32(box + 8)) - le32(box) + 1;
+                const std::int64_t h = std::int64_t(le32(box + 12)) - le32(box + 4) + 1;
+                if (w <= 0 || h <= 0) return "corrupt EXR: empty data window";
+                if (w > max_pixels / h)
+                    return std::to_string(w) + "x" + std::to_string(h) +
+                           " pixels is above the limit of " + std::to_string(max_pixels) +
+                           " pixels";
+            } else if (type == "chlist") {
+                // OpenEXR reads a channel list up to its empty name, whatever the size says.
+                std::string channel;
+                for (;;) {
+                    if (!read_name(channel)) return truncated;
+                    if (channel.empty()) break;
+                    if (std::fseek(f, 16, SEEK_CUR) != 0) return truncated;
+                }
+            } else if (std::fseek(f, long(size), SEEK_CUR) != 0) {
+                return truncated;
+            }
+            if (!read_name(name)) return truncated;
+        }
+        if (!multipart) return {};
+    }
+}
+
 std::string temp_path_for(const fs::path& dest)
 {
     static std::atomic<int> counter{0};
@@ -182,24 +379,53 @@ ToHalf to_half_function()
 
 /// Rows [y0, y1) of the EXR channels in the file's native layout: per pixel, each channel in
 /// its own type (half or float), in channel order.
+/// Non-finite and out-of-range samples met while writing one channel (DESIGN §5: every written
+/// sample is finite; NaN is written as 0, a magnitude above the type's largest finite value is
+/// clamped to it).
+struct SampleCounts {
+    std::atomic<std::size_t> nan{0}, clamped{0};
+};
+
+/// Copies `n` samples into `dst` made finite for a type whose largest value is `limit`, counting.
+void finite_copy(float* dst, const float* src, std::size_t n, float limit, SampleCounts& counts)
+{
+    std::size_t nan = 0, clamped = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        float v = src[i];
+        if (std::isnan(v)) {
+            v = 0.0f;
+            ++nan;
+        } else if (std::fabs(v) > limit) {
+            v = std::copysign(limit, v);
+            ++clamped;
+        }
+        dst[i] = v;
+    }
+    if (nan) counts.nan += nan;
+    if (clamped) counts.clamped += clamped;
+}
+
 void pack_native_rows(unsigned char* dst, const std::vector<const Channel*>& chans,
                       const std::vector<bool>& is_float, std::size_t pixel_bytes, int width, int y0,
-                      int y1)
+                      int y1, std::vector<SampleCounts>& counts)
 {
     static const ToHalf to_half = to_half_function();
     const std::size_t w = std::size_t(width);
     std::vector<std::uint16_t> halves(w);
+    std::vector<float> clean(w);
     for (int y = y0; y < y1; ++y) {
         unsigned char* row = dst + std::size_t(y - y0) * w * pixel_bytes;
         std::size_t offset = 0;
         for (std::size_t c = 0; c < chans.size(); ++c) {
             const float* src = chans[c]->data() + std::size_t(y) * w;
             unsigned char* out = row + offset;
+            finite_copy(clean.data(), src, w, is_float[c] ? FLT_MAX : kHalfMax, counts[c]);
             if (is_float[c]) {
-                for (std::size_t x = 0; x < w; ++x) std::memcpy(out + x * pixel_bytes, src + x, 4);
+                for (std::size_t x = 0; x < w; ++x)
+                    std::memcpy(out + x * pixel_bytes, clean.data() + x, 4);
                 offset += 4;
             } else {
-                to_half(halves.data(), src, w);
+                to_half(halves.data(), clean.data(), w);
                 for (std::size_t x = 0; x < w; ++x)
                     std::memcpy(out + x * pixel_bytes, halves.data() + x, 2);
                 offset += 2;
@@ -223,6 +449,10 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error("cannot read " + path + ": no such file");
     if (fs::is_directory(path, ec)) throw Error("cannot read " + path + ": is a folder");
+    if (const std::string why = png_structure_problem(path); !why.empty())
+        throw Error("cannot read " + path + ": " + why);
+    if (const std::string why = exr_structure_problem(path, options.max_pixels); !why.empty())
+        throw Error("cannot read " + path + ": " + why);
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw Error("cannot read " + path + ": " + last_oiio_error("unknown format"));
     const OIIO::ImageSpec spec = in->spec();
@@ -237,6 +467,7 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
     if (spec.nchannels > 1024) throw Error("cannot read " + path + ": too many channels");
 
     Image img(spec.width, spec.height, spec.x, spec.y);
+    std::vector<std::size_t> non_finite(std::size_t(spec.nchannels), 0);
     img.set_display_window({spec.full_x, spec.full_y, spec.full_x + spec.full_width - 1,
                             spec.full_y + spec.full_height - 1});
     std::vector<float*> planes;
@@ -249,11 +480,27 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
     metadata_from_spec(spec, img.metadata());
 
     const int nch = spec.nchannels;
-    std::vector<float> band(std::size_t(kBandRows) * spec.width * nch);
-    for (int y0 = 0; y0 < spec.height; y0 += kBandRows) {
-        const int y1 = std::min(spec.height, y0 + kBandRows);
-        if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, nch, OIIO::TypeFloat,
-                                band.data()))
+    // Tiled files are read in whole rows of tiles: OIIO 2.4's read_scanlines on a tiled EXR
+    // dies of SIGFPE. A band may end at the image's end, tile-aligned or not.
+    const bool tiled = spec.tile_width > 0;
+    if (tiled && (spec.tile_height <= 0 || spec.tile_depth > 1))
+        throw Error("cannot read " + path + ": corrupt tile size");
+    const int band_rows =
+        tiled ? int(std::min<std::int64_t>(
+                    spec.height,
+                    std::max<std::int64_t>(
+                        1, (kBandRows + std::int64_t(spec.tile_height) - 1) / spec.tile_height) *
+                        spec.tile_height))
+              : kBandRows;
+    std::vector<float> band(std::size_t(band_rows) * spec.width * nch);
+    for (int y0 = 0; y0 < spec.height; y0 += band_rows) {
+        const int y1 = std::min(spec.height, y0 + band_rows);
+        const bool ok =
+            tiled ? in->read_tiles(0, 0, spec.x, spec.x + spec.width, spec.y + y0, spec.y + y1,
+                                   spec.z, spec.z + 1, 0, nch, OIIO::TypeFloat, band.data())
+                  : in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, nch, OIIO::TypeFloat,
+                                       band.data());
+        if (!ok)
             throw Error("cannot read " + path + ": " + [&] {
                 std::string e = in->geterror();
                 if (auto nl = e.find('\n'); nl != std::string::npos) e.resize(nl);
@@ -265,9 +512,33 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
             const float* src = band.data() + c;
             const std::size_t n = std::size_t(y1 - y0) * rowpix;
             for (std::size_t i = 0; i < n; ++i) dst[i] = src[i * std::size_t(nch)];
+            if (options.replace_non_finite)
+                non_finite[std::size_t(c)] += make_finite(dst, n, kHalfMax);
         }
     }
     in->close();
+    std::vector<std::string> warnings;
+    std::size_t replaced = 0;
+    std::string replaced_in;
+    for (int c = 0; c < nch; ++c)
+        if (non_finite[std::size_t(c)]) {
+            replaced += non_finite[std::size_t(c)];
+            replaced_in +=
+                (replaced_in.empty() ? "" : ", ") + img.channels()[std::size_t(c)].name();
+        }
+    if (replaced)
+        warnings.push_back(path + ": " + std::to_string(replaced) + " non-finite samples in " +
+                           replaced_in + " replaced (NaN -> 0, +-Inf -> +-65504)");
+    if (options.replace_non_finite) {
+        std::string dropped;
+        for (const std::string& name : non_finite_attributes(img.metadata())) {
+            img.metadata().erase(name);
+            dropped += (dropped.empty() ? "" : ", ") + name;
+        }
+        if (!dropped.empty())
+            warnings.push_back(path + ": attribute(s) " + dropped +
+                               " dropped: they hold a NaN or an Inf");
+    }
 
     if (info) {
         info->format = in->format_name();
@@ -279,13 +550,16 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
         info->data_window = img.data_window();
         info->display_window = img.display_window();
         info->pixel_aspect = spec.get_float_attribute("PixelAspectRatio", 1.0f);
+        info->non_finite_samples = replaced;
+        info->warnings = std::move(warnings);
     }
     img.set_source_path(path);
     return img;
 }
 
-void write_image(const std::string& path, const Image& image, const WriteOptions& options)
+WriteReport write_image(const std::string& path, const Image& image, const WriteOptions& options)
 {
+    WriteReport report;
     for (const auto& p : options.protected_paths)
         if (same_file(p, path))
             throw Error("refusing to write " + path + ": it is one of this command's inputs");
@@ -368,6 +642,7 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
         if (auto nl = e.find('\n'); nl != std::string::npos) e.resize(nl);
         fail(e.empty() ? "cannot create the file" : e);
     }
+    std::vector<SampleCounts> counts(static_cast<std::size_t>(nch));
     if (exr) {
         // EXR channels are converted to their file types here (in parallel, with F16C where
         // the CPU has it) and handed to OIIO in the native layout: OIIO's own per-channel
@@ -386,7 +661,7 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
             const int y1 = std::min(image.height(), y0 + kExrBandRows);
             parallel_for(y0, y1, 16, [&](std::int64_t a, std::int64_t b) {
                 pack_native_rows(bytes + std::size_t(a - y0) * row_bytes, chans, is_float,
-                                 pixel_bytes, image.width(), int(a), int(b));
+                                 pixel_bytes, image.width(), int(a), int(b), counts);
             });
             if (!out->write_scanlines(spec.y + y0, spec.y + y1, 0, OIIO::TypeUnknown, bytes)) {
                 std::string e = out->geterror();
@@ -396,6 +671,7 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
         }
     }
     std::vector<float> band(exr ? 0 : std::size_t(kBandRows) * image.width() * nch);
+    std::vector<float> clean(exr ? 0 : std::size_t(kBandRows) * image.width());
     const std::size_t rowpix = std::size_t(image.width());
     for (int y0 = 0; !exr && y0 < image.height(); y0 += kBandRows) {
         const int y1 = std::min(image.height(), y0 + kBandRows);
@@ -403,7 +679,9 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
         for (int c = 0; c < nch; ++c) {
             const float* src = chans[std::size_t(c)]->data() + std::size_t(y0) * rowpix;
             float* dst = band.data() + c;
-            for (std::size_t i = 0; i < n; ++i) dst[i * std::size_t(nch)] = src[i];
+            // Every written sample is finite (DESIGN §5); 8/16-bit files quantise anyway.
+            finite_copy(clean.data(), src, n, kHalfMax, counts[std::size_t(c)]);
+            for (std::size_t i = 0; i < n; ++i) dst[i * std::size_t(nch)] = clean[i];
         }
         if (!out->write_scanlines(spec.y + y0, spec.y + y1, 0, OIIO::TypeFloat, band.data())) {
             std::string e = out->geterror();
@@ -423,6 +701,24 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
         fs::remove(tmp, rm);
         throw Error("cannot write " + path + ": " + ec.message());
     }
+    std::string clamped_in, nan_in;
+    for (int c = 0; c < nch; ++c) {
+        const SampleCounts& k = counts[std::size_t(c)];
+        report.clamped_samples += k.clamped;
+        report.nan_samples += k.nan;
+        if (k.clamped)
+            clamped_in += (clamped_in.empty() ? "" : ", ") + chans[std::size_t(c)]->name();
+        if (k.nan) nan_in += (nan_in.empty() ? "" : ", ") + chans[std::size_t(c)]->name();
+    }
+    if (report.clamped_samples)
+        report.warnings.push_back(path + ": " + std::to_string(report.clamped_samples) +
+                                  " samples of " + clamped_in +
+                                  " beyond the largest finite value of their type clamped "
+                                  "(half: +-65504)");
+    if (report.nan_samples)
+        report.warnings.push_back(path + ": " + std::to_string(report.nan_samples) +
+                                  " NaN samples of " + nan_in + " written as 0");
+    return report;
 }
 
 }  // namespace facerelight
