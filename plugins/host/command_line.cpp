@@ -5,6 +5,7 @@
 #include <facerelight/error.h>
 
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 
 namespace facerelight::host {
@@ -229,6 +230,21 @@ CommandLine parse_command_line(const std::vector<std::string>& argv,
         }
         if (t == "--parallel-frames") {
             g.parallel_frames = parse_count(t, need(t), 1, 64);
+            continue;
+        }
+        if (t == "--preroll") {
+            g.preroll = parse_count(t, need(t), 0, 100000);
+            continue;
+        }
+        if (t == "--farm-slice") {
+            const std::string v = need(t);
+            unsigned long a = 0, b = 0, n = 0;
+            char tail = 0;
+            if (std::sscanf(v.c_str(), "%lu:%lu:%lu%c", &a, &b, &n, &tail) != 3 || a >= b || b > n)
+                throw Error("--farm-slice " + v + ": expected FIRST:END:COUNT");
+            g.farm_slice_first = a;
+            g.farm_slice_end = b;
+            g.farm_slice_count = n;
             continue;
         }
         if (t == "--colorconfig") {

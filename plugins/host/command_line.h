@@ -36,6 +36,11 @@ struct GlobalOptions {
     bool skip_existing = false;
     bool skip_bad_frames = false;
     int parallel_frames = 1;
+    /// --preroll N: before a frame is evaluated, the N frames before it in the frame list are
+    /// evaluated too (without writing) if this process has not evaluated them, so that commands
+    /// with temporal state (--decompose:smooth=) see the same history in a resumed run or a farm
+    /// task as in one run over the whole list.
+    int preroll = 0;
     bool help = false;
     std::string help_topic;
     bool version = false;
@@ -44,6 +49,9 @@ struct GlobalOptions {
     std::map<std::string, std::string> farm_options;
     std::string farm_engine;
     bool farm_task = false;  // internal: this process is one task of a farm job
+    /// internal (--farm-slice FIRST:END:COUNT): a farm task evaluates the iterations [FIRST, END)
+    /// of a frame list that must have COUNT frames. farm_slice_count 0: the whole list.
+    std::size_t farm_slice_first = 0, farm_slice_end = 0, farm_slice_count = 0;
 };
 
 struct CommandLine {

@@ -1,6 +1,6 @@
 #include "farm.h"
 
-#include "frames.h"
+#include "sequence.h"
 
 #include <facerelight/error.h>
 
@@ -59,32 +59,31 @@ std::string self_exe()
     return p.string();
 }
 
-// The frames of the command line and the arguments to give each task (without --frames).
-struct TaskCommand {
-    std::vector<int> frames;
-    std::vector<std::string> args;
-    std::vector<std::string> outputs;  // output path patterns
+// The sequence of the command line, as every task will plan it (sequence.h).
+struct Job {
+    SequencePlan plan;
+    /// Output paths of every iteration (the -o steps with their frames substituted).
+    std::vector<std::vector<std::string>> outputs;
 };
 
-TaskCommand task_command(const CommandLine& cl)
+Job plan_job(const CommandLine& cl)
 {
-    TaskCommand t;
-    const auto& a = cl.farm_args;
-    std::string frames;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        if (a[i] == "--frames" && i + 1 < a.size()) {
-            frames = a[++i];
-            continue;
-        }
-        if ((a[i] == "-o" || a[i].rfind("-o:", 0) == 0) && i + 1 < a.size())
-            t.outputs.push_back(a[i + 1]);
-        t.args.push_back(a[i]);
+    Job j;
+    j.plan = plan_sequence(cl.globals, cl.steps);
+    if (!j.plan.is_sequence())
+        throw Error(
+            "--farm needs a sequence: --frames RANGE, or an input with a frame pattern "
+            "(plate.#.exr) that matches files");
+    bool writes = false;
+    for (const auto& s : cl.steps) writes = writes || s.kind == Step::Kind::Write;
+    if (!writes) throw Error("--farm: the command line writes nothing (no -o)");
+    for (std::size_t i = 0; i < j.plan.frames.size(); ++i) {
+        std::vector<std::string> out;
+        for (const auto& s : steps_at(cl.steps, j.plan, i))
+            if (s.kind == Step::Kind::Write) out.push_back(s.args[0]);
+        j.outputs.push_back(std::move(out));
     }
-    if (frames.empty())
-        throw Error("--farm needs --frames RANGE: it splits the frame list into chunks");
-    t.frames = parse_frame_range(frames);
-    if (t.outputs.empty()) throw Error("--farm: the command line writes nothing (no -o)");
-    return t;
+    return j;
 }
 
 // "frame N ok" / "frame N failed: reason" lines of a task log.
@@ -154,8 +153,12 @@ int run_farm(const CommandLine& cl)
         throw Error("--farm:chunk=" + chunk_s + " is not a positive number of frames");
     const bool wait = opt("wait", "1") != "0";
 
-    const TaskCommand tc = task_command(cl);
-    const auto chunks = chunk_frames(tc.frames, int(chunk));
+    const Job job_plan = plan_job(cl);
+    const std::vector<int>& frames = job_plan.plan.frames;
+    const std::size_t n = frames.size();
+    std::vector<std::pair<std::size_t, std::size_t>> chunks;  // [first, end) iterations
+    for (std::size_t i = 0; i < n; i += std::size_t(chunk))
+        chunks.emplace_back(i, std::min(n, i + std::size_t(chunk)));
 
     // The job folder holds the script, the chunk list and the task logs (on shared storage on a
     // real cluster, as the outputs are).
@@ -165,10 +168,7 @@ int run_farm(const CommandLine& cl)
     fs::create_directories(dir);
     {
         std::ofstream f(dir / "chunks.txt");
-        for (const auto& c : chunks) {
-            for (std::size_t i = 0; i < c.size(); ++i) f << (i ? "," : "") << c[i];
-            f << "\n";
-        }
+        for (const auto& [first, end] : chunks) f << first << ":" << end << ":" << n << "\n";
     }
     const fs::path script = dir / "task.sh";
     {
@@ -176,12 +176,12 @@ int run_farm(const CommandLine& cl)
         f << "#!/bin/bash\n"
              "# facerelight farm task: runs one chunk of frames of the command line below.\n"
              "set -u\n"
-             "frames=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" "
+             "slice=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" "
           << shell_quote((dir / "chunks.txt").string())
           << ")\n"
              "exec "
-          << shell_quote(self_exe()) << " --farm-task --frames \"$frames\"";
-        for (const auto& a : tc.args) f << " " << shell_quote(a);
+          << shell_quote(self_exe()) << " --farm-task --farm-slice \"$slice\"";
+        for (const auto& a : cl.farm_args) f << " " << shell_quote(a);
         f << "\n";
     }
     fs::permissions(script, fs::perms::owner_all, fs::perm_options::add);
@@ -200,7 +200,7 @@ int run_farm(const CommandLine& cl)
     const std::string job = out.substr(0, out.find(';'));
     std::fprintf(stderr,
                  "facerelight: submitted Slurm job %s: %zu frames in %zu tasks (logs in %s)\n",
-                 job.c_str(), tc.frames.size(), chunks.size(), dir.c_str());
+                 job.c_str(), n, chunks.size(), dir.c_str());
     if (!wait) {
         std::printf("%s\n", job.c_str());
         return 0;
@@ -221,11 +221,12 @@ int run_farm(const CommandLine& cl)
         parse_task_log((dir / ("task-" + std::to_string(t) + ".log")).string(), status);
         auto it = states.find(int(t));
         const std::string state = it == states.end() ? "unknown" : it->second;
-        for (int f : chunks[t]) {
+        for (std::size_t i = chunks[t].first; i < chunks[t].second; ++i) {
+            const int f = frames[i];
             bool written = true;
-            for (const auto& o : tc.outputs) {
+            for (const auto& o : job_plan.outputs[i]) {
                 std::error_code ec;
-                written = written && fs::exists(substitute_frame(o, f), ec);
+                written = written && fs::exists(o, ec);
             }
             std::string line;
             auto s = status.find(f);
@@ -245,7 +246,7 @@ int run_farm(const CommandLine& cl)
     std::fflush(stdout);
     if (failed) {
         std::fprintf(stderr, "facerelight: error: %zu of %zu frames failed (Slurm job %s)\n",
-                     failed, tc.frames.size(), job.c_str());
+                     failed, n, job.c_str());
         return 1;
     }
     return 0;

@@ -92,14 +92,18 @@ std::string help_text(const CommandRegistry& registry, const PluginLoader& plugi
            "  --landmark-model FILE        dlib 68-point model (default: "
            "$FACERELIGHT_LANDMARK_MODEL,\n"
            "                               /usr/share/dlib/shape_predictor_68_face_landmarks.dat)\n"
-           "  --frames RANGE               run once per frame: 1-100, 1-100x2, 1,5,9; in file "
-           "names\n"
-           "                               # = 4 digits, @ = 1 digit, %04d printf style\n"
+           "  --frames RANGE               run once per frame: 1-100, 1-100x2, 1,5,9, 10-1,\n"
+           "                               1-10y3 (as oiiotool); in names # = 4 digits, @ = 1,\n"
+           "                               %04d printf style; without --frames an input\n"
+           "                               plate.#.exr runs over the files that exist\n"
            "  --skip-existing              with --frames: skip frames whose outputs exist\n"
            "  --skip-bad-frames            with --frames: go on past a failing frame (exit 1 at "
            "end)\n"
            "  --parallel-frames N          with --frames: process N frames at once\n"
-           "  --farm[:chunk=N][:partition=P][:wait=0|1] slurm\n"
+           "  --preroll N                  with --frames: evaluate (without writing) the N frames\n"
+           "                               before each frame that this run has not evaluated,\n"
+           "                               for temporal options (--decompose:smooth=)\n"
+           "  --farm[:chunk=N][:partition=P][:wait=0|1][:time=T][:cpus=C] slurm\n"
            "                               (first) run the rest as a Slurm array job\n\n";
     out << "Commands:\n";
     if (registry.commands().empty()) out << "  (no plugins found; see --plugins)\n";

@@ -1,12 +1,13 @@
 #include "runner.h"
 
-#include "frames.h"
+#include "sequence.h"
 
 #include <facerelight/error.h>
 #include <facerelight/parallel.h>
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -22,16 +23,6 @@ std::string one_line(std::string s)
     for (char& c : s)
         if (c == '\n' || c == '\r') c = ' ';
     return s;
-}
-
-std::vector<Step> steps_for_frame(const std::vector<Step>& steps, int frame)
-{
-    std::vector<Step> out = steps;
-    for (auto& s : out) {
-        for (auto& a : s.args) a = substitute_frame(a, frame);
-        for (auto& [k, v] : s.options) v = substitute_frame(v, frame);
-    }
-    return out;
 }
 
 bool outputs_exist(const std::vector<Step>& steps)
@@ -53,7 +44,8 @@ public:
         : m_status_lines(g.farm_task || g.verbosity >= 2),
           m_tty(isatty(STDERR_FILENO) != 0),
           m_progress(g.verbosity >= 2 || (g.verbosity >= 1 && m_tty)),
-          m_total(total), m_t0(std::chrono::steady_clock::now())
+          m_total(total),
+          m_t0(std::chrono::steady_clock::now())
     {
     }
     void done(int frame, const std::string& status)
@@ -85,7 +77,8 @@ private:
 
 }  // namespace
 
-void run_steps(Session& session, const std::vector<Step>& steps, const GlobalOptions& globals)
+void run_steps(Session& session, const std::vector<Step>& steps, const GlobalOptions& globals,
+               const FrameInfo& frame)
 {
     std::vector<std::shared_ptr<Image>> stack;
     std::vector<std::string> reads;
@@ -93,27 +86,30 @@ void run_steps(Session& session, const std::vector<Step>& steps, const GlobalOpt
         if (s.kind == Step::Kind::Read) reads.push_back(s.args[0]);
     for (const auto& s : steps) {
         switch (s.kind) {
-        case Step::Kind::Read: stack.push_back(read_input(session, s, !globals.no_autocc)); break;
-        case Step::Kind::Write: {
-            if (stack.empty()) throw Error("-o " + s.args[0] + ": there is no image to write");
-            std::vector<std::string> protect = session.input_paths();
-            protect.insert(protect.end(), reads.begin(), reads.end());
-            write_output(session, s, *stack.back(), protect);
-            break;
-        }
-        case Step::Kind::Command: {
-            const CommandSpec& spec = s.command->spec;
-            if (int(stack.size()) < spec.inputs)
-                throw Error("--" + spec.name + " needs " + std::to_string(spec.inputs) +
-                            " image(s) before it on the command line, found " +
-                            std::to_string(stack.size()));
-            Options opts(s.options, spec.name);
-            CommandContext ctx(session, stack, opts, s.args);
-            std::string error;
-            if (s.command->invoke(ctx, &error) != 0)
-                throw Error(error.empty() ? "--" + spec.name + " failed" : one_line(error));
-            break;
-        }
+            case Step::Kind::Read:
+                stack.push_back(read_input(session, s, !globals.no_autocc));
+                break;
+            case Step::Kind::Write: {
+                if (frame.context) break;
+                if (stack.empty()) throw Error("-o " + s.args[0] + ": there is no image to write");
+                std::vector<std::string> protect = session.input_paths();
+                protect.insert(protect.end(), reads.begin(), reads.end());
+                write_output(session, s, *stack.back(), protect);
+                break;
+            }
+            case Step::Kind::Command: {
+                const CommandSpec& spec = s.command->spec;
+                if (int(stack.size()) < spec.inputs)
+                    throw Error("--" + spec.name + " needs " + std::to_string(spec.inputs) +
+                                " image(s) before it on the command line, found " +
+                                std::to_string(stack.size()));
+                Options opts(s.options, spec.name);
+                CommandContext ctx(session, stack, opts, s.args, frame);
+                std::string error;
+                if (s.command->invoke(ctx, &error) != 0)
+                    throw Error(error.empty() ? "--" + spec.name + " failed" : one_line(error));
+                break;
+            }
         }
     }
 }
@@ -121,69 +117,103 @@ void run_steps(Session& session, const std::vector<Step>& steps, const GlobalOpt
 int run_command_line(Session& session, const CommandLine& cl)
 {
     const GlobalOptions& g = cl.globals;
-    if (g.frames.empty()) {
+    const SequencePlan plan = plan_sequence(g, cl.steps);
+    if (!plan.is_sequence()) {
         run_steps(session, cl.steps, g);
         return 0;
     }
-    const std::vector<int> frames = parse_frame_range(g.frames);
-    FrameReport report(g, frames.size());
-    std::vector<std::string> errors(frames.size());
-    std::vector<char> failed(frames.size(), 0);
+    const std::vector<int>& frames = plan.frames;
+    const std::size_t n = frames.size();
+    std::size_t lo = 0, hi = n;
+    if (g.farm_slice_count) {
+        if (g.farm_slice_count != n)
+            throw Error("this farm task's frame list has " + std::to_string(n) +
+                        " frames, the submitted job had " + std::to_string(g.farm_slice_count) +
+                        " (did the input files change?)");
+        lo = g.farm_slice_first;
+        hi = g.farm_slice_end;
+    }
+    const bool parallel = g.parallel_frames > 1 && hi - lo > 1;
+    if (parallel && g.preroll > 0)
+        throw Error(
+            "--preroll needs the frames in order: it cannot be combined with "
+            "--parallel-frames");
+    FrameReport report(g, hi - lo);
+    std::vector<std::string> errors(n);
+    std::vector<char> failed(n, 0), evaluated(n, 0);
+    std::atomic<bool> any_failed{false};
 
+    auto info = [&](std::size_t i, bool context) {
+        FrameInfo f;
+        f.sequence = true;
+        f.frame = frames[i];
+        f.in_order = !parallel;
+        f.context = context;
+        return f;
+    };
     auto run_frame = [&](std::size_t i) {
         const int f = frames[i];
-        const std::vector<Step> steps = steps_for_frame(cl.steps, f);
+        const std::vector<Step> steps = steps_at(cl.steps, plan, i);
         if (g.skip_existing && outputs_exist(steps)) {
             report.done(f, "ok (exists)");
             return;
         }
+        // Frames this process has not evaluated before i: evaluated as context, in order.
+        for (std::size_t j = i > std::size_t(g.preroll) ? i - std::size_t(g.preroll) : 0; j < i;
+             ++j) {
+            if (evaluated[j]) continue;
+            evaluated[j] = 1;
+            try {
+                run_steps(session, steps_at(cl.steps, plan, j), g, info(j, true));
+            } catch (const Error& e) {
+                session.warn("context frame " + std::to_string(frames[j]) +
+                             " (--preroll): " + one_line(e.what()));
+            }
+        }
+        evaluated[i] = 1;
         try {
-            run_steps(session, steps, g);
+            run_steps(session, steps, g, info(i, false));
             report.done(f, "ok");
         } catch (const Error& e) {
             failed[i] = 1;
+            any_failed = true;
             errors[i] = one_line(e.what());
             report.done(f, "failed: " + errors[i]);
         }
     };
 
-    if (g.parallel_frames > 1 && frames.size() > 1) {
+    if (parallel) {
         // Frames in parallel through the one threading helper; the per-pixel loops inside a
         // frame then run serially on that frame's worker (same results as serial runs).
-        const std::int64_t n = std::int64_t(frames.size());
         const int saved = thread_count();
         set_thread_count(g.parallel_frames);
-        parallel_for(0, n, 1, [&](std::int64_t b, std::int64_t e) {
+        parallel_for(std::int64_t(lo), std::int64_t(hi), 1, [&](std::int64_t b, std::int64_t e) {
             for (std::int64_t i = b; i < e; ++i) {
-                if (!g.skip_bad_frames) {
-                    bool any = false;
-                    for (char c : failed) any = any || c;
-                    if (any) return;
-                }
+                if (!g.skip_bad_frames && any_failed) return;
                 run_frame(std::size_t(i));
             }
         });
         set_thread_count(saved);
     } else {
-        for (std::size_t i = 0; i < frames.size(); ++i) {
+        for (std::size_t i = lo; i < hi; ++i) {
             run_frame(i);
             if (failed[i] && !g.skip_bad_frames) break;
         }
     }
 
-    std::size_t nfailed = 0, first = frames.size();
-    for (std::size_t i = 0; i < frames.size(); ++i)
+    std::size_t nfailed = 0, first = n;
+    for (std::size_t i = lo; i < hi; ++i)
         if (failed[i]) {
             ++nfailed;
-            if (first == frames.size()) first = i;
+            if (first == n) first = i;
         }
     if (!nfailed) return 0;
     if (!g.skip_bad_frames)
         throw Error("frame " + std::to_string(frames[first]) + ": " + errors[first]);
     std::string list;
-    for (std::size_t i = 0; i < frames.size(); ++i)
+    for (std::size_t i = lo; i < hi; ++i)
         if (failed[i]) list += (list.empty() ? "" : ", ") + std::to_string(frames[i]);
-    throw Error(std::to_string(nfailed) + " of " + std::to_string(frames.size()) +
+    throw Error(std::to_string(nfailed) + " of " + std::to_string(hi - lo) +
                 " frames failed: " + list + " (first: " + errors[first] + ")");
 }
 

@@ -18,8 +18,10 @@ std::shared_ptr<Image> read_input(Session& session, const Step& step, bool autoc
 void write_output(Session& session, const Step& step, const Image& image,
                   const std::vector<std::string>& protected_paths);
 
-/// Runs the steps once on an empty stack. Throws Error on the first failure.
-void run_steps(Session& session, const std::vector<Step>& steps, const GlobalOptions& globals);
+/// Runs the steps once on an empty stack; `frame` tells commands where in a sequence they run.
+/// A context frame (frame.context, --preroll) writes nothing. Throws Error on the first failure.
+void run_steps(Session& session, const std::vector<Step>& steps, const GlobalOptions& globals,
+               const FrameInfo& frame = {});
 
 /// Runs the whole command line (all frames when --frames is given). Returns the exit status.
 int run_command_line(Session& session, const CommandLine& cl);

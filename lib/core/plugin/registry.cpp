@@ -4,8 +4,9 @@
 namespace facerelight {
 
 CommandContext::CommandContext(Session& session, std::vector<std::shared_ptr<Image>>& stack,
-                               const Options& options, const std::vector<std::string>& args)
-    : m_session(session), m_stack(stack), m_options(options), m_args(args)
+                               const Options& options, const std::vector<std::string>& args,
+                               FrameInfo frame)
+    : m_session(session), m_stack(stack), m_options(options), m_args(args), m_frame(frame)
 {
 }
 

@@ -28,7 +28,8 @@
 namespace facerelight {
 
 /// Version of this interface. Bump on any change to the types in this header or session.h.
-inline constexpr int kPluginApiVersion = 1;
+/// 2: CommandContext::frame() (where in a sequence a command runs).
+inline constexpr int kPluginApiVersion = 2;
 
 /// One `:key=value` option of a command.
 struct OptionSpec {
@@ -74,16 +75,31 @@ private:
     std::string m_command;
 };
 
-/// What a running command sees: the session, the image stack, its options and arguments.
+/// Where in a sequence (--frames, DESIGN §6) a command runs, for commands whose result depends
+/// on neighbouring frames (e.g. --decompose:smooth=). Outside a sequence `sequence` is false.
+struct FrameInfo {
+    bool sequence = false;
+    int frame = 0;  ///< the frame number of the run's frame list being evaluated
+    /// Frames are evaluated one at a time in the order of the frame list (false with
+    /// --parallel-frames, where several frames run at once in no guaranteed order).
+    bool in_order = true;
+    /// Evaluated only as context for later frames (--preroll): its outputs are not written.
+    bool context = false;
+};
+
+/// What a running command sees: the session, the image stack, its options and arguments, and
+/// the frame it runs on.
 class FACERELIGHT_API CommandContext {
 public:
     CommandContext(Session& session, std::vector<std::shared_ptr<Image>>& stack,
-                   const Options& options, const std::vector<std::string>& args);
+                   const Options& options, const std::vector<std::string>& args,
+                   FrameInfo frame = {});
 
     Session& session() { return m_session; }
     const Options& options() const { return m_options; }
     const std::vector<std::string>& args() const { return m_args; }
     const std::string& arg(std::size_t i) const { return m_args.at(i); }
+    const FrameInfo& frame() const { return m_frame; }
 
     /// Pops the top image; throws Error if the stack is empty.
     std::shared_ptr<Image> pop();
@@ -98,6 +114,7 @@ private:
     std::vector<std::shared_ptr<Image>>& m_stack;
     const Options& m_options;
     const std::vector<std::string>& m_args;
+    FrameInfo m_frame;
 };
 
 /// Entry of a command as the host calls it: never throws; returns 0 or fills `error`.

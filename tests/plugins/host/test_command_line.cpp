@@ -57,7 +57,10 @@ TEST(CommandLine, RejectsUnknownCommandsOptionsAndValues)
     EXPECT_THROW(parse_command_line({"a.exr", "-o"}, reg), Error);
     EXPECT_THROW(parse_command_line({"a.exr", "-o", "a.exr"}, reg), Error);  // own input
     EXPECT_THROW(parse_command_line({"--threads", "x"}, reg), Error);
-    EXPECT_THROW(parse_command_line({"--frames", "3-1"}, reg), Error);
+    EXPECT_THROW(parse_command_line({"--frames", "3-"}, reg), Error);
+    EXPECT_THROW(parse_command_line({"--frames", "1-3 5"}, reg), Error);  // oiiotool: ignores " 5"
+    EXPECT_THROW(parse_command_line({"--preroll", "-1"}, reg), Error);
+    EXPECT_THROW(parse_command_line({"--farm-slice", "4:2:8"}, reg), Error);
     EXPECT_THROW(parse_command_line({"a.exr", "--farm", "slurm"}, reg), Error);  // not first
     EXPECT_THROW(parse_command_line({"--farm", "condor", "a.exr"}, reg), Error);
     try {
