@@ -17,6 +17,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -151,7 +152,7 @@ struct Work {
 
     void fit_identity(const Camera& cam)
     {
-        if (kp == 0) return;
+        if (kp == 0 || options->fixed_shape.size() > 0) return;
         const auto t0 = Clock::now();
         build(cam, fitter->basis_rows, fitter->k, kp, false, true, options->lambda_in_eos_pixels);
         normal_equations(kp, prior(options->lambda), G_shape, h_shape);
@@ -282,19 +283,28 @@ FitResult FaceFitter::fit(const Eigen::Matrix2Xf& landmarks, int width, int heig
         throw Error("fit: " + std::to_string(landmarks.cols()) + " landmarks, expected 68");
     if (options.iterations < 0)
         throw Error("fit: negative iteration count " + std::to_string(options.iterations));
-    if (options.num_shape_coefficients > f.k)
-        throw Error("fit: " + std::to_string(options.num_shape_coefficients) +
+    if (options.num_shape_coefficients > f.k || options.fixed_shape.size() > f.k)
+        throw Error("fit: " +
+                    std::to_string(std::max<Eigen::Index>(options.num_shape_coefficients,
+                                                          options.fixed_shape.size())) +
                     " shape coefficients requested, the model has " + std::to_string(f.k));
+    if (!options.fixed_shape.allFinite())
+        throw Error("fit: the fixed identity coefficients are not finite");
     if (!(options.lambda >= 0.0f) || !(options.lambda_expression >= 0.0f))
         throw Error("fit: the prior strengths lambda must be >= 0");
 
     Work w;
     w.fitter = &f;
     w.options = &options;
-    w.kp = options.num_shape_coefficients < 0 ? f.k : options.num_shape_coefficients;
-    w.alpha = Eigen::VectorXd::Zero(w.kp);
+    const bool fixed_identity = options.fixed_shape.size() > 0;
+    w.kp = fixed_identity                       ? int(options.fixed_shape.size())
+           : options.num_shape_coefficients < 0 ? f.k
+                                                : options.num_shape_coefficients;
+    w.alpha = fixed_identity ? Eigen::VectorXd(options.fixed_shape.cast<double>())
+                             : Eigen::VectorXd::Zero(w.kp);
     w.psi = Eigen::VectorXd::Zero(f.e);
     w.shape = f.neutral;
+    if (fixed_identity) w.update_mesh();  // the first camera sees the known identity
 
     std::vector<char> valid(68, 0);
     for (int l = 0; l < 68; ++l) {

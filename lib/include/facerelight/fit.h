@@ -38,6 +38,11 @@ namespace facerelight {
 struct FitOptions {
     int iterations = 5;               ///< contour/pose/shape/expression rounds (eos: 5)
     int num_shape_coefficients = -1;  ///< first K' shape components to fit; -1 = all
+    /// A known identity: when not empty, α is fixed to these K' = size() coefficients (the
+    /// first K' components, in standard deviations) and not solved — only the camera,
+    /// expression and contours are fitted (e.g. a shot's identity shared by all its frames,
+    /// decompose :identity=). num_shape_coefficients is then ignored.
+    Eigen::VectorXf fixed_shape;
 
     /// Identity prior strength. By default the landmark residuals are measured in model
     /// millimetres (pixels divided by the camera scale s), so the prior does not depend on the
