@@ -2,12 +2,14 @@
 #include <facerelight/decompose.h>
 
 #include "aov_writer.h"
+#include "shot_light.h"
 
 #include <facerelight/aov.h>
 #include <facerelight/color.h>
 #include <facerelight/error.h>
 #include <facerelight/paths.h>
 #include <facerelight/rasterize.h>
+#include <facerelight/shot.h>
 
 #include <algorithm>
 #include <chrono>
@@ -74,6 +76,21 @@ Eigen::Matrix2Xf to_matrix(const Landmarks& lm)
     return m;
 }
 
+// :smooth= on the light of a decomposed face (shot.h): the window mean replaces the frame's own.
+void smooth_face_light(Image& out, int face, const DecomposeOptions& options,
+                       const std::string& pose_json)
+{
+    if (!options.shot || options.shot->options().smooth == 0) return;
+    int frames = 1;
+    const ShLight light =
+        options.shot->smooth_light(options.frame, face, aov::get_sh(out, face), &frames);
+    restate_light(out, face, light);
+    add_fit_entry(out, face, "shot",
+                  "{\"frame\": " + std::to_string(options.frame) +
+                      ", \"smooth\": " + std::to_string(options.shot->options().smooth) +
+                      ", \"light_frames\": " + std::to_string(frames) + pose_json + "}");
+}
+
 }  // namespace
 
 struct Decomposer::Impl {
@@ -127,6 +144,8 @@ Image Decomposer::decompose(const Image& photo, const ColorConfig& color,
 
     if (options.geometry) {
         solve_on_geometry(out, planes, *options.geometry, options, name);
+        for (int face = 1; face <= aov::face_count(out); ++face)
+            smooth_face_light(out, face, options, "");
         add_total_time(out, ms_since(t_total));
         return out;
     }
@@ -172,7 +191,15 @@ Image Decomposer::decompose(const Image& photo, const ColorConfig& color,
         FaceStageTimes ft;
         ft.shared = times;
         auto t = Clock::now();
-        const FitResult fit = m_impl->fitter->fit(to_matrix(faces[i]), width, height, options.fit);
+        FitResult fit = m_impl->fitter->fit(to_matrix(faces[i]), width, height, options.fit);
+        std::string pose_json;
+        if (options.shot) {
+            options.shot->add_identity(options.frame, face, fit, m_impl->model);
+            const ShotSmoothing sm = options.shot->smooth_fit(
+                options.frame, face, fit, m_impl->model, options.fit.fixed_shape.size() > 0);
+            pose_json = ", \"pose_frames\": " + std::to_string(sm.pose_frames) +
+                        ", \"raw_rms_px\": " + std::to_string(sm.raw_rms_px);
+        }
         ft.fit = ms_since(t);
 
         t = Clock::now();
@@ -193,6 +220,7 @@ Image Decomposer::decompose(const Image& photo, const ColorConfig& color,
             throw Error(name + ": the fitted face " + std::to_string(face) + " covers no pixel");
 
         write_face(out, face, planes, std::move(raster), fit, faces[i], options, m_impl->model, ft);
+        smooth_face_light(out, face, options, pose_json);
     }
     add_total_time(out, ms_since(t_total));
     return out;

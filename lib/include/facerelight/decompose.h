@@ -26,6 +26,7 @@
 namespace facerelight {
 
 class ColorConfig;
+class ShotState;
 
 struct DecomposeOptions {
     /// .pts file with the 68 landmarks (bypasses detection); read with `landmarks_base`.
@@ -43,6 +44,11 @@ struct DecomposeOptions {
     AlbedoOptions albedo;
     /// Coverage sub-samples per pixel side for the matte's anti-aliased edge.
     int coverage_samples = 4;
+    /// Shot-level state of a sequence (shot.h): temporal smoothing of pose, expression,
+    /// identity and light, and the joint shot identity. nullptr: the photo stands alone.
+    std::shared_ptr<ShotState> shot;
+    /// The photo's frame number in its sequence (the time axis of `shot`).
+    int frame = 0;
 };
 
 /// The loaded models of a decomposition; expensive to make (the landmark predictor is ~100 MB),

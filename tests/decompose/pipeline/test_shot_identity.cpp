@@ -1,0 +1,143 @@
+// The joint shot identity (shot.h, item 1) on the Surrey Face Model: the per-frame normal
+// equations against finite differences of the landmark energy they stand for, and the joint
+// identity of several noisy views against the per-frame fits.
+#include <facerelight/face_model.h>
+#include <facerelight/fit.h>
+#include <facerelight/shot.h>
+
+#include "test_data.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace facerelight;
+
+namespace {
+
+const FaceModel& sfm()
+{
+    static const FaceModel model = load_face_model(test::shared_path("models/sfm"));
+    return model;
+}
+
+Eigen::VectorXf random_identity(const FaceModel& m, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> g(0.0f, 0.7f);
+    Eigen::VectorXf a(m.num_components());
+    for (int k = 0; k < a.size(); ++k) a[k] = g(rng);
+    return a;
+}
+
+// The mapped landmarks of a face (identity alpha, no expression) seen at a pose, with noise.
+Eigen::Matrix2Xf landmarks(const FaceModel& m, const Eigen::VectorXf& alpha, const Camera& cam,
+                           float noise_px, std::mt19937& rng)
+{
+    std::normal_distribution<float> n(0.0f, noise_px);
+    const Eigen::VectorXf s = model_shape(m, alpha, Eigen::VectorXf::Zero(m.num_expressions()));
+    Eigen::Matrix2Xf lm = Eigen::Matrix2Xf::Constant(2, 68, std::nanf(""));
+    for (const auto& lv : m.landmark_vertices)
+        lm.col(lv.landmark - 1) =
+            cam.project(s.segment<3>(3 * lv.vertex)) + Eigen::Vector2f(n(rng), n(rng));
+    return lm;
+}
+
+Camera camera_at(float yaw, float pitch)
+{
+    Camera c;
+    c.rotation = rotation_from_pose(yaw, pitch, 0.0f);
+    c.scale = 1.8f;
+    c.translation = {320.0f, 300.0f};
+    return c;
+}
+
+// RMS distance (mm) between the shapes of two identities.
+double shape_rms(const FaceModel& m, const Eigen::VectorXf& a, const Eigen::VectorXf& b)
+{
+    const Eigen::VectorXf psi = Eigen::VectorXf::Zero(m.num_expressions());
+    const Eigen::VectorXf d = model_shape(m, a, psi) - model_shape(m, b, psi);
+    return std::sqrt(double(d.squaredNorm()) / double(m.num_vertices()));
+}
+
+FitOptions landmark_only()
+{
+    FitOptions o;
+    o.front_contour = false;
+    o.occluding_contour = false;
+    return o;
+}
+
+}  // namespace
+
+TEST(ShotIdentity, NormalEquationsAreTheLandmarkEnergy)
+{
+    // E(α) = Σ_j ‖(project(b_j + U_j α) − x_j) / s‖² over the fit's correspondences at its
+    // camera and expression; the normal equations are G = ½∇²E and h = −½∇E at α = 0.
+    FR_REQUIRE_SHARED(dir, "models/sfm");
+    const FaceModel& m = sfm();
+    std::mt19937 rng(5);
+    const Camera cam = camera_at(15, -5);
+    const FitResult fit = FaceFitter(m).fit(landmarks(m, random_identity(m, 2), cam, 1.0f, rng),
+                                            640, 600, landmark_only());
+    Eigen::MatrixXd G;
+    Eigen::VectorXd h;
+    identity_normal_equations(m, fit, G, h);
+    ASSERT_EQ(G.rows(), m.num_components());
+    auto energy = [&](const Eigen::VectorXf& alpha) {
+        const Eigen::VectorXf s = model_shape(m, alpha, fit.expression);
+        double e = 0.0;
+        for (const Correspondence& c : fit.correspondences) {
+            const Eigen::Vector2d r =
+                ((fit.camera.project(s.segment<3>(3 * c.vertex)) - c.point) / fit.camera.scale)
+                    .cast<double>();
+            e += r.squaredNorm();
+        }
+        return e;
+    };
+    const Eigen::VectorXf zero = Eigen::VectorXf::Zero(m.num_components());
+    const double e0 = energy(zero);
+    for (int k : {0, 1, 7, 30, 62}) {
+        Eigen::VectorXf ek = zero;
+        ek[k] = 1.0f;
+        const double ep = energy(ek), em = energy(-ek);
+        EXPECT_NEAR(-(ep - em) / 4.0, h[k], 1e-3 * (1.0 + std::abs(h[k]))) << k;
+        EXPECT_NEAR((ep + em - 2.0 * e0) / 2.0, G(k, k), 1e-3 * G(k, k)) << k;
+    }
+}
+
+TEST(ShotIdentity, JointIdentityOfSeveralViewsIsCloserThanEachFrame)
+{
+    // Nine views of a face with 1.5 px landmark jitter, for three faces. The joint identity
+    // (the prior counted once) is closer to the true shape than the frames' own identities on
+    // average: it sees nine views' landmarks, each frame one. (Measured: 3.25 vs 3.72, 2.37 vs
+    // 2.70, 3.88 vs 4.18 mm RMS over the model's vertices; most of what is left lies where no
+    // landmark constrains the shape, forehead and cheeks, and is the prior's.)
+    FR_REQUIRE_SHARED(dir, "models/sfm");
+    const FaceModel& m = sfm();
+    const FaceFitter fitter(m);
+    for (unsigned seed : {11u, 12u, 13u}) {
+        const Eigen::VectorXf truth = random_identity(m, seed);
+        ShotOptions o;
+        o.identity_out = test::scratch_dir() + "/shot.json";
+        ShotState shot(o);
+        std::mt19937 rng(9);
+        const float yaws[] = {-30, -20, -10, 0, 10, 20, 30, -25, 25};
+        const int keys[] = {1, 2, 3, 100, 4, 5, 6, 7, 8};  // out of order: summed in frame order
+        double per_frame = 0.0;
+        for (std::size_t i = 0; i < std::size(yaws); ++i) {
+            const Camera cam = camera_at(yaws[i], 0.4f * yaws[i]);
+            const FitResult fit =
+                fitter.fit(landmarks(m, truth, cam, 1.5f, rng), 640, 600, landmark_only());
+            per_frame += shape_rms(m, fit.shape, truth);
+            shot.add_identity(keys[i], 1, fit, m);
+        }
+        per_frame /= double(std::size(yaws));
+        const ShotIdentity joint = read_shot_identity(o.identity_out);
+        EXPECT_EQ(joint.frames, (std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 100}));
+        EXPECT_EQ(joint.model_vertices, m.num_vertices());
+        const double err = shape_rms(m, joint.shape, truth);
+        EXPECT_LT(err, 0.95 * per_frame)
+            << "seed " << seed << ": joint " << err << " mm, per frame " << per_frame << " mm";
+    }
+}
