@@ -5,12 +5,54 @@
 #include <facerelight/decompose.h>
 #include <facerelight/error.h>
 #include <facerelight/image_io.h>
+#include <facerelight/landmarks.h>
 #include <facerelight/plugin.h>
+#include <facerelight/shot.h>
+
+#include <chrono>
+#include <cstdio>
 
 namespace facerelight {
 namespace {
 
-DecomposeOptions parse_options(CommandContext& ctx)
+// :identity=, :identity-out=, :smooth= (shot.h): the shot's state lives in the Session, so it
+// spans the frames of one run.
+void parse_shot_options(CommandContext& ctx, DecomposeOptions& d, int& identity_vertices)
+{
+    const Options& o = ctx.options();
+    Session& session = ctx.session();
+    const int smooth = o.get_int("smooth", 0, 0, 1000);
+    const std::string identity = o.get("identity"), identity_out = o.get("identity-out");
+    if (!identity.empty() && !identity_out.empty())
+        throw Error(
+            "--decompose: give :identity=FILE (use a shot identity) or :identity-out=FILE "
+            "(fit one), not both");
+    if (!identity.empty()) {
+        session.add_input_path(identity);
+        const auto id = session.cached<ShotIdentity>("decompose:identity:" + identity, [&] {
+            return std::make_shared<ShotIdentity>(read_shot_identity(identity));
+        });
+        d.fit.fixed_shape = id->shape;
+        identity_vertices = id->model_vertices;
+    }
+    if (smooth == 0 && identity_out.empty()) return;
+    const FrameInfo& f = ctx.frame();
+    if (smooth > 0 && f.sequence && !f.in_order)
+        throw Error(
+            "--decompose:smooth needs the frames in order: drop --parallel-frames "
+            "(the per-pixel work still uses every thread)");
+    ShotOptions so;
+    so.smooth = smooth;
+    so.identity_out = identity_out;
+    so.identity_lambda = d.fit.lambda;
+    char key[64];
+    std::snprintf(key, sizeof key, "|%d|%.9g", smooth, double(d.fit.lambda));
+    d.shot = session.cached<ShotState>("decompose:shot:" + identity_out + key,
+                                       [&] { return std::make_shared<ShotState>(so); });
+    d.frame = f.frame;
+}
+
+DecomposeOptions parse_options(CommandContext& ctx, int& identity_vertices)
 {
     const Options& o = ctx.options();
     DecomposeOptions d;
@@ -23,9 +65,12 @@ DecomposeOptions parse_options(CommandContext& ctx)
     else
         d.face = o.get_int("face", 1, 1, 1000);
     if (o.has("geometry")) {
+        // A locked camera reuses one fit for the whole shot: read it once per process.
         const std::string path = o.get("geometry");
         ctx.session().add_input_path(path);
-        d.geometry = std::make_shared<const Image>(read_image(path));
+        d.geometry = ctx.session().cached<Image>("decompose:geometry:" + path, [&] {
+            return std::make_shared<Image>(read_image(path));
+        });
     }
     const std::string method = o.get("albedo", "default");
     d.albedo.method = method == "default" ? AlbedoMethod::Robust : albedo_method_from_name(method);
@@ -44,7 +89,13 @@ DecomposeOptions parse_options(CommandContext& ctx)
                         : up == "always" ? UpsamplePolicy::Always
                                          : UpsamplePolicy::IfNoFace;
     d.coverage_samples = o.get_int("samples", 4, 1, 8);
+    parse_shot_options(ctx, d, identity_vertices);
     return d;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0)
+{
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void run_decompose(CommandContext& ctx)
@@ -52,11 +103,32 @@ void run_decompose(CommandContext& ctx)
     Session& session = ctx.session();
     const std::string model_dir = session.setting("model-dir");
     const std::string landmark_model = session.setting("landmark-model");
-    const DecomposeOptions options = parse_options(ctx);
-    // The models load once per process, whatever the number of frames or commands.
-    auto decomposer = session.cached<Decomposer>(
-        "decompose:" + model_dir + "|" + landmark_model,
-        [&] { return std::make_shared<Decomposer>(model_dir, landmark_model); });
+    int identity_vertices = 0;
+    const DecomposeOptions options = parse_options(ctx, identity_vertices);
+    // The models load once per process, whatever the number of frames or commands (the -v
+    // lines below appear once per run).
+    auto decomposer =
+        session.cached<Decomposer>("decompose:" + model_dir + "|" + landmark_model, [&] {
+            const auto t0 = std::chrono::steady_clock::now();
+            auto d = std::make_shared<Decomposer>(model_dir, landmark_model);
+            char ms[32];
+            std::snprintf(ms, sizeof ms, "%.0f", ms_since(t0));
+            session.info("loaded the face model from " + d->model_dir() + " (" + ms + " ms)");
+            return d;
+        });
+    if (options.landmarks_file.empty() && !options.geometry)
+        session.cached<int>("decompose:landmarks:" + landmark_model, [&] {
+            const LandmarkDetector& det = LandmarkDetector::shared(landmark_model);
+            char ms[32];
+            std::snprintf(ms, sizeof ms, "%.0f", det.load_ms());
+            session.info("loaded the landmark model " + det.model_path() + " (" + ms + " ms)");
+            return std::make_shared<int>(1);
+        });
+    if (identity_vertices && identity_vertices != decomposer->model().num_vertices())
+        throw Error("--decompose:identity=" + ctx.options().get("identity") +
+                    " was fitted with a " + std::to_string(identity_vertices) +
+                    "-vertex model, this one has " +
+                    std::to_string(decomposer->model().num_vertices()));
     auto photo = ctx.pop();
     Image out = decomposer->decompose(*photo, session.color(), options);
     session.info("decomposed " + aov::display_name(*photo) + ": " +
@@ -99,11 +171,28 @@ void register_decompose(CommandRegistry& reg)
          "finer detection passes: auto (only if no face), never, always",
          {"auto", "never", "always"}},
         {"samples", "4", "matte anti-aliasing: N x N coverage samples per pixel", {}},
+        {"identity",
+         "",
+         "fix the identity shape to a shot identity file (from :identity-out=)",
+         {}},
+        {"identity-out",
+         "",
+         "fit one identity jointly over this run's frames and write it (JSON, rewritten after "
+         "each frame)",
+         {}},
+        {"smooth",
+         "0",
+         "N: smooth pose, expression, identity and light over frames t-N..t (causal; frames in "
+         "order; --preroll 2N makes chunks and resumed runs identical)",
+         {}},
     };
     s.examples = {
         "facerelight portrait.jpg --decompose -o face.exr",
         "facerelight portrait.jpg --decompose:albedo=thesis:landmarks=face.pts -o face.exr",
-        "facerelight frame2.jpg --decompose:geometry=face.exr -o frame2.exr"};
+        "facerelight frame2.jpg --decompose:geometry=face.exr -o frame2.exr",
+        "facerelight --frames 1-100x10 plate.#.exr --decompose:identity-out=shot.json",
+        "facerelight --frames 1-100 plate.#.exr --decompose:identity=shot.json:smooth=4 -o "
+        "aov.#.exr"};
     reg.add<&run_decompose>(std::move(s));
 }
 

@@ -1,7 +1,8 @@
 # End-to-end tests of the `facerelight` command: they run the built host (from the build tree, so
 # it finds the build tree's plugins) and check exit status, stdout/stderr and the files written.
-add_executable(test_cli cli_harness.cpp test_cli_basic.cpp)
-target_link_libraries(test_cli PRIVATE facerelight_testcommon facerelight_core GTest::gtest_main)
+add_executable(test_cli cli_harness.cpp test_cli_basic.cpp test_cli_sequences.cpp)
+target_link_libraries(test_cli PRIVATE facerelight_testcommon facerelight_core GTest::gtest_main
+  nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE
   FACERELIGHT_HOST="$<TARGET_FILE:facerelight>")
 add_dependencies(test_cli facerelight)
