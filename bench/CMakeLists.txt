@@ -16,3 +16,6 @@ target_link_libraries(bench_relight PRIVATE facerelight_core benchmark::benchmar
 
 # yale_eval: the Extended Yale B protocol of shared/docs/REFERENCE_FIGURES.md.
 add_subdirectory(yale)
+
+# bench_shots: flicker of decomposed sequences and the per-frame cost (docs/sequences.md).
+add_subdirectory(shots)
