@@ -117,6 +117,12 @@ TEST(CliSequences, SixFramesInOneProcessLoadTheModelsOnce)
     EXPECT_EQ(count(seq.err, "loaded the face model"), 1) << seq.err;
     EXPECT_EQ(count(seq.err, "loaded the landmark model"), 1) << seq.err;
     EXPECT_EQ(count(seq.out, " ok\n"), 6) << seq.out;
+    // -v: one progress line per frame on stderr (frame i/N, frames per second, ETA).
+    for (int f = 1; f <= 6; ++f)
+        EXPECT_EQ(count(seq.err, "frame " + std::to_string(f) + "/6 (" + std::to_string(f) + ")"),
+                  1)
+            << seq.err;
+    EXPECT_EQ(count(seq.err, " fps  ETA "), 6) << seq.err;
     for (int f = 1; f <= 6; ++f) {
         const Image img = read_image(frame_name(dir, "out", f, "exr"));
         const ShLight l = aov::get_sh(img, 1);
