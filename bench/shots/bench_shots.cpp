@@ -5,6 +5,8 @@
 //   bench_shots [flicker] [--out DIR] [--frames 48] [--size 512] [--noise-px 1.5] [--smooth 4]
 //   bench_shots render --out DIR [--frames N] [--size S] [--noise-px σ] [--static]
 //   bench_shots stages AOV_PATTERN FIRST LAST      (mean stage times of decomposed frames)
+//   bench_shots measure --out DIR [--frames N] [--static] STEM  (flicker of DIR/work/STEM.#.exr
+//                                                    against the shot rendered by flicker)
 //
 // The shot is rendered with the library itself: the Surrey Face Model with a fixed random
 // identity (model_shape/model_mesh), a scaled-orthographic Camera turning the head (yaw ±18°,
@@ -532,6 +534,13 @@ int main(int argc, char** argv)
             return 0;
         }
         if (a.mode == "stages") return stages(a);
+        if (a.mode == "measure") {
+            if (a.rest.size() != 1) throw Error("usage: bench_shots measure --out DIR STEM");
+            const std::string w = fs::absolute(a.out).string() + "/work";
+            const Flicker f = measure(load_face_model(model_dir()), a, w, a.rest[0]);
+            print_row(a.rest[0].c_str(), f, f);
+            return 0;
+        }
         return flicker(a);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_shots: %s\n", e.what());

@@ -89,7 +89,7 @@ void ShotState::add_identity(int frame, int face, const FitResult& fit, const Fa
         }
     }
     Eigen::MatrixXd M = m_G;
-    M.diagonal().array() += double(m_options.identity_lambda);
+    M.diagonal().array() += double(m_options.identity_lambda) * double(m_identity.size());
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(M);
     if (ldlt.info() != Eigen::Success) throw Error("identity: the joint identity solve failed");
     ShotIdentity id;

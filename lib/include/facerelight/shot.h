@@ -8,11 +8,15 @@
 //    identity is the α that explains the landmarks of many frames JOINTLY: each frame's final
 //    fit gives the linear identity system of fit.h step 2 at that frame's camera, expression and
 //    contour correspondences (residuals in model millimetres), A_t·α ≈ −r_t; the systems are
-//    summed and solved once with the prior,
-//        (Σ_t A_tᵀA_t + λ·I) α = −Σ_t A_tᵀ r_t,
-//    the shape step of a multi-image fit (eos's fit_shape_and_pose for several images; Huber et
-//    al., VISAPP 2016) with the per-frame cameras held fixed. More frames and more head poses
-//    constrain it better (the prior counts once, not once per frame). Frames then fit only the
+//    summed and solved once with the prior of every frame,
+//        (Σ_t A_tᵀA_t + T·λ·I) α = −Σ_t A_tᵀ r_t      (T frames),
+//    i.e. the frames' average evidence under one frame's prior: the shape step of a multi-image
+//    fit (eos's fit_shape_and_pose for several images; Huber et al., VISAPP 2016) with the
+//    per-frame cameras held fixed. The prior is counted per frame, not once for the shot,
+//    because the frames of a shot are not independent evidence (the landmark-to-vertex
+//    mismatch of the model is the same in all of them) and because a prior counted once lets the
+//    components the landmarks hardly constrain pick up the jitter: on bench_shots' moving head
+//    that raised the normal error from 5.3° to 9.0° (docs/sequences.md). Frames then fit only the
 //    camera and expression against the fixed α (FitOptions::fixed_shape).
 //
 // 2. Temporal smoothing over a window of N frames (decompose :smooth=N). The estimate for frame
@@ -79,7 +83,7 @@ FACERELIGHT_API void identity_normal_equations(const FaceModel& model, const Fit
 struct ShotOptions {
     int smooth = 0;             ///< temporal window N in frames (t−N … t); 0: no smoothing
     std::string identity_out;   ///< "" or the file the shot identity is written to
-    float identity_lambda = 8;  ///< prior of the joint identity solve (mm², FitOptions::lambda)
+    float identity_lambda = 8;  ///< per-frame prior of the joint identity (mm², FitOptions::lambda)
 };
 
 /// What smoothing did to one frame (for facerelight:fit's "shot" entry).
