@@ -34,3 +34,6 @@ target_compile_definitions(bench_exr_write PRIVATE FACERELIGHT_SOURCE_DIR="${PRO
 add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE facerelight_decompose benchmark::benchmark)
 target_include_directories(bench_kernels PRIVATE ${PROJECT_SOURCE_DIR}/lib/decompose/albedo)
+
+# bench_shots: flicker of decomposed sequences and the per-frame cost (docs/sequences.md).
+add_subdirectory(shots)
