@@ -11,12 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iterator>
 #include <random>
 #include <sstream>
@@ -39,13 +37,6 @@ std::string frame_name(const std::string& dir, const std::string& stem, int f, c
     char buf[32];
     std::snprintf(buf, sizeof buf, ".%04d.%s", f, ext);
     return dir + "/" + stem + buf;
-}
-
-double seconds_of(const std::function<void()>& fn)
-{
-    const auto t0 = std::chrono::steady_clock::now();
-    fn();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // What a decomposed frame's stability is judged by: its light, camera and normals, bit for bit.
@@ -107,11 +98,8 @@ TEST(CliSequences, SixFramesInOneProcessLoadTheModelsOnce)
                          frame_name(dir, "in", f, "png")});
         ASSERT_EQ(r.status, 0) << r.err;
     }
-    RunResult seq, one;
-    const double t_seq = seconds_of([&] {
-        seq = run_host(
-            {"-v", "--frames", "1-6", dir + "/in.#.png", "--decompose", "-o", dir + "/out.#.exr"});
-    });
+    const RunResult seq = run_host(
+        {"-v", "--frames", "1-6", dir + "/in.#.png", "--decompose", "-o", dir + "/out.#.exr"});
     ASSERT_EQ(seq.status, 0) << seq.err;
     // The proof of "loaded once": one load line per model for six frames.
     EXPECT_EQ(count(seq.err, "loaded the face model"), 1) << seq.err;
@@ -134,14 +122,11 @@ TEST(CliSequences, SixFramesInOneProcessLoadTheModelsOnce)
         // A face, not an empty matte (the astronaut's face covers 2-5 % of the 448² crop).
         EXPECT_GT(covered, 0.01 * double(img.pixel_count())) << f;
     }
-    // The same frame alone in its own process pays the loads again.
-    const double t_one = seconds_of([&] {
-        one = run_host({frame_name(dir, "in", 1, "png"), "--decompose", "-o", dir + "/one.exr"});
-    });
+    // The same frame alone in its own process gives the same light (what it costs per frame is
+    // measured by scripts/perf.sh, not here).
+    const RunResult one =
+        run_host({frame_name(dir, "in", 1, "png"), "--decompose", "-o", dir + "/one.exr"});
     ASSERT_EQ(one.status, 0) << one.err;
-    std::printf("6 frames in one process: %.2f s; one frame alone: %.2f s (6 runs ~ %.1f s)\n",
-                t_seq, t_one, 6 * t_one);
-    EXPECT_LT(t_seq, 0.6 * 6 * t_one);
     EXPECT_EQ(key_of(dir + "/one.exr").sh, key_of(frame_name(dir, "out", 1, "exr")).sh);
 }
 
