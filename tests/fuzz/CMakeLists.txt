@@ -23,7 +23,8 @@ function(fuzz_sources name)
 endfunction()
 
 # The image and AOV reader (and what it needs: errors, the threading helper).
-fuzz_sources(fuzz_io ${core}/util/error.cpp ${core}/util/parallel.cpp ${core}/image/image.cpp
+fuzz_sources(fuzz_io ${core}/util/error.cpp ${core}/util/parallel.cpp ${core}/util/write_text_file.cpp
+  ${core}/image/image.cpp
   ${core}/image/image_io.cpp ${core}/image/metadata.cpp ${core}/image/pixel_buffer.cpp
   ${core}/aov/aov.cpp)
 # Styles and scenes (env lights are parsed, their maps not loaded), with the SH math they use.
