@@ -43,3 +43,9 @@ set_tests_properties(core decompose PROPERTIES ENVIRONMENT "OPENIMAGEIO_DEBUG=0"
 add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
   ${CMAKE_INSTALL_PREFIX} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-work)
 set_tests_properties(install PROPERTIES SKIP_RETURN_CODE 77)
+
+# The farm: a 6-frame shot through a real single-node Slurm on loopback (tests/farm/farm_test.sh;
+# scripts/test.sh installs slurm-wlm and munge). It starts its own cluster on free ports, so it
+# runs alone.
+add_test(NAME farm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(farm PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE ENVIRONMENT "OPENIMAGEIO_DEBUG=0")

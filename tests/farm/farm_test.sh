@@ -34,6 +34,7 @@ skip() {
 host=$(cd "$1" 2>/dev/null && pwd)/bin/facerelight
 [ -x "$host" ] || fail "$1/bin/facerelight is not an executable"
 command -v sbatch >/dev/null || skip "sbatch not found (apt-get install -y slurm-wlm munge)"
+[ "$(id -u)" = 0 ] || skip "slurm-local starts munge and slurmd: run as root"
 for b in squeue scontrol munged slurmctld slurmd; do
   command -v "$b" >/dev/null || fail "$b not found (apt-get install -y slurm-wlm munge)"
 done
