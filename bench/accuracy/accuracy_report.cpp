@@ -241,8 +241,8 @@ set terminal pngcairo size 1500,620 font "DejaVu Sans,11"
 set output "accuracy_plot.png"
 set multiplot layout 1,2 title "facerelight: what accuracy costs in time (each point a setting; numbers = # of the table)"
 set grid
-set logscale x
-set xlabel "time per face, ms (decomposition of a real portrait + one relight; log scale)"
+set offsets graph 0.04, graph 0.04, graph 0.06, graph 0.06
+set xlabel "time per face, ms (decomposition of a real portrait + one relight)"
 set key top right box opaque
 set style line 1 pt 7 ps 1.2 lc rgb "#4878a8"
 set style line 2 lw 2 lc rgb "#d62728"
