@@ -320,7 +320,7 @@ TEST(CliHostile, UnknownStylesCommandsOptionsAndValues)
         {"--threads", "-1", aov, "-o", out},
         {"--threads", "2x", aov, "-o", out},
         {"--frames", "1-", aov, "-o", out},
-        {"--frames", "5-1", aov, "-o", out},
+        {"--frames", "x-3", aov, "-o", out},  // (10-1 is a backwards range, as in oiiotool)
         {"--farm", "pbs", aov, "-o", out},
         {aov, "--farm", "slurm", "-o", out},
         {aov, "--decompose:order=3", "-o", out},
