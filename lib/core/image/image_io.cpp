@@ -23,6 +23,7 @@
 #include <filesystem>
 
 #if defined(__x86_64__) || defined(__i386__)
+#include <cpuid.h>
 #include <immintrin.h>
 #endif
 
@@ -372,7 +373,11 @@ using ToHalf = void (*)(std::uint16_t*, const float*, std::size_t);
 ToHalf to_half_function()
 {
 #if defined(__x86_64__) || defined(__i386__)
-    if (__builtin_cpu_supports("f16c") && __builtin_cpu_supports("avx")) return to_half_f16c;
+    // F16C from CPUID leaf 1 (clang 14 has no "f16c" for __builtin_cpu_supports); "avx" also
+    // checks that the OS saves the YMM registers.
+    unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+    if (__get_cpuid(1, &eax, &ebx, &ecx, &edx) && (ecx & bit_F16C) && __builtin_cpu_supports("avx"))
+        return to_half_f16c;
 #endif
     return to_half_scalar;
 }
