@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <mutex>
 
 namespace facerelight {
 
@@ -28,6 +29,32 @@ Channel::Channel(std::string name, PixelType type, std::vector<float>&& pixels)
     m_data = std::shared_ptr<float>(holder, holder->data());
 }
 
+struct Channel::Lazy {
+    ChannelWindow window;
+    std::once_flag once;
+    std::shared_ptr<float> full;
+};
+
+Channel::Channel(std::string name, PixelType type, ChannelWindow window)
+    : m_name(std::move(name)),
+      m_type(type),
+      m_size(std::size_t(std::max(0, window.frame_width)) *
+             std::size_t(std::max(0, window.frame_height)))
+{
+    const Box2i& b = window.box;
+    const bool inside = b.empty() || (b.xmin >= 0 && b.ymin >= 0 && b.xmax < window.frame_width &&
+                                      b.ymax < window.frame_height);
+    if (!inside || (!b.empty() && !window.pixels))
+        throw Error("channel " + m_name + ": window outside its frame");
+    m_window = std::make_shared<Lazy>();
+    m_window->window = std::move(window);
+}
+
+const ChannelWindow* Channel::window() const
+{
+    return m_window ? &m_window->window : nullptr;
+}
+
 std::size_t Channel::size() const
 {
     return m_size;
@@ -35,11 +62,37 @@ std::size_t Channel::size() const
 
 const float* Channel::data() const
 {
-    return m_data.get();
+    if (!m_window) return m_data.get();
+    Lazy& lazy = *m_window;
+    std::call_once(lazy.once, [&] {
+        const ChannelWindow& w = lazy.window;
+        const std::size_t fw = std::size_t(w.frame_width);
+        std::shared_ptr<float> full = allocate_pixels(std::max<std::size_t>(1, m_size));
+        float* p = full.get();
+        const Box2i& b = w.box;
+        for (int y = 0; y < w.frame_height; ++y) {
+            float* row = p + std::size_t(y) * fw;
+            if (b.empty() || y < b.ymin || y > b.ymax) {
+                std::fill(row, row + fw, w.outside);
+                continue;
+            }
+            std::fill(row, row + b.xmin, w.outside);
+            const float* src = w.pixels.get() + std::size_t(y - b.ymin) * std::size_t(b.width());
+            std::copy(src, src + b.width(), row + b.xmin);
+            std::fill(row + b.xmax + 1, row + fw, w.outside);
+        }
+        lazy.full = std::move(full);
+    });
+    return lazy.full.get();
 }
 
 float* Channel::mutable_data()
 {
+    if (m_window) {
+        data();  // builds the full plane
+        m_data = m_window->full;
+        m_window.reset();
+    }
     if (m_data && m_data.use_count() > 1) {
         std::shared_ptr<float> copy = allocate_pixels(m_size);
         std::copy(m_data.get(), m_data.get() + m_size, copy.get());

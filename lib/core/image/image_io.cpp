@@ -410,31 +410,60 @@ void finite_copy(float* dst, const float* src, std::size_t n, float limit, Sampl
     if (clamped) counts.clamped += clamped;
 }
 
+/// Writes `n` samples of `src` (made finite) into the interleaved slots `out`, `out + stride`, …
+/// as half or float.
+void pack_samples(unsigned char* out, std::size_t stride, const float* src, std::size_t n,
+                  bool is_float, SampleCounts& counts, std::vector<float>& clean,
+                  std::vector<std::uint16_t>& halves)
+{
+    static const ToHalf to_half = to_half_function();
+    clean.resize(n);
+    finite_copy(clean.data(), src, n, is_float ? FLT_MAX : kHalfMax, counts);
+    if (is_float) {
+        for (std::size_t x = 0; x < n; ++x) std::memcpy(out + x * stride, clean.data() + x, 4);
+    } else {
+        halves.resize(n);
+        to_half(halves.data(), clean.data(), n);
+        for (std::size_t x = 0; x < n; ++x) std::memcpy(out + x * stride, halves.data() + x, 2);
+    }
+}
+
 void pack_native_rows(unsigned char* dst, const std::vector<const Channel*>& chans,
                       const std::vector<bool>& is_float, std::size_t pixel_bytes, int width, int y0,
                       int y1, std::vector<SampleCounts>& counts)
 {
-    static const ToHalf to_half = to_half_function();
     const std::size_t w = std::size_t(width);
-    std::vector<std::uint16_t> halves(w);
-    std::vector<float> clean(w);
+    std::vector<std::uint16_t> halves;
+    std::vector<float> clean;
+    // A windowed channel's outside, as one sample of its file type (packed once per row span).
+    std::vector<float> outside(w);
     for (int y = y0; y < y1; ++y) {
         unsigned char* row = dst + std::size_t(y - y0) * w * pixel_bytes;
         std::size_t offset = 0;
         for (std::size_t c = 0; c < chans.size(); ++c) {
-            const float* src = chans[c]->data() + std::size_t(y) * w;
             unsigned char* out = row + offset;
-            finite_copy(clean.data(), src, w, is_float[c] ? FLT_MAX : kHalfMax, counts[c]);
-            if (is_float[c]) {
-                for (std::size_t x = 0; x < w; ++x)
-                    std::memcpy(out + x * pixel_bytes, clean.data() + x, 4);
-                offset += 4;
-            } else {
-                to_half(halves.data(), clean.data(), w);
-                for (std::size_t x = 0; x < w; ++x)
-                    std::memcpy(out + x * pixel_bytes, halves.data() + x, 2);
-                offset += 2;
+            const bool f = is_float[c];
+            offset += f ? 4 : 2;
+            // A windowed channel (a face layer) is read from its box; its outside is never
+            // materialised.
+            if (const ChannelWindow* win = chans[c]->window()) {
+                const Box2i& b = win->box;
+                std::fill(outside.begin(), outside.end(), win->outside);
+                if (b.empty() || y < b.ymin || y > b.ymax) {
+                    pack_samples(out, pixel_bytes, outside.data(), w, f, counts[c], clean, halves);
+                    continue;
+                }
+                const std::size_t x0 = std::size_t(b.xmin), bw = std::size_t(b.width());
+                pack_samples(out, pixel_bytes, outside.data(), x0, f, counts[c], clean, halves);
+                pack_samples(out + x0 * pixel_bytes, pixel_bytes,
+                             win->pixels.get() + std::size_t(y - b.ymin) * bw, bw, f, counts[c],
+                             clean, halves);
+                pack_samples(out + (x0 + bw) * pixel_bytes, pixel_bytes, outside.data(),
+                             w - x0 - bw, f, counts[c], clean, halves);
+                continue;
             }
+            pack_samples(out, pixel_bytes, chans[c]->data() + std::size_t(y) * w, w, f, counts[c],
+                         clean, halves);
         }
     }
 }

@@ -51,15 +51,25 @@ std::shared_ptr<float> copy_box(const float* full, int image_width, const Box2i&
     return out;
 }
 
-/// A row-major plane of `box` into the full-frame plane `full` (`image_width` wide).
-void paste_box(float* full, int image_width, const float* crop, const Box2i& box)
+/// A windowed layer of `out` (Channel: only `box` is stored; `outside` elsewhere) that takes
+/// over `pixels`, a row-major plane of the box.
+void add_window(Image& out, const std::string& name, PixelType type, const Box2i& box,
+                std::shared_ptr<const float> pixels, float outside = 0.0f)
 {
-    const std::size_t w = std::size_t(box.width());
-    parallel_for(box.ymin, box.ymax + 1, 64, [&](std::int64_t y0, std::int64_t y1) {
-        for (std::int64_t y = y0; y < y1; ++y)
-            std::copy_n(crop + std::size_t(y - box.ymin) * w, w,
-                        full + std::size_t(y) * std::size_t(image_width) + std::size_t(box.xmin));
-    });
+    ChannelWindow w;
+    w.box = box;  // buffer coordinates, as the raster's and the crop's
+    w.frame_width = out.width();
+    w.frame_height = out.height();
+    w.outside = outside;
+    w.pixels = std::move(pixels);
+    out.add_channel(name, Channel(name, type, std::move(w)));
+}
+
+/// A vector's pixels as a shared plane, without a copy.
+std::shared_ptr<const float> share(std::vector<float>&& v)
+{
+    auto holder = std::make_shared<std::vector<float>>(std::move(v));
+    return std::shared_ptr<const float>(holder, holder->data());
 }
 
 // Solves lighting + albedo for one face on `crop` (which holds every pixel of its mask) and
@@ -93,14 +103,15 @@ AlbedoResult solve_face(Image& out, int face, const PhotoPlanes& planes,
     }
     dst.confidence = planes_out[6].get();
     const AlbedoResult r = estimate_albedo(dst, in, options.albedo);
+    // The solve's planes become the face's layers (windowed channels: nothing is copied).
     for (int c = 0; c < 3; ++c) {
-        paste_box(out.add_channel(aov::channel(face, "albedo", kRGB[c]), PixelType::Half), width,
-                  dst.albedo[c], crop.box);
-        paste_box(out.add_channel(aov::channel(face, "shading", kRGB[c]), PixelType::Half), width,
-                  dst.shading[c], crop.box);
+        add_window(out, aov::channel(face, "albedo", kRGB[c]), PixelType::Half, crop.box,
+                   planes_out[c]);
+        add_window(out, aov::channel(face, "shading", kRGB[c]), PixelType::Half, crop.box,
+                   planes_out[3 + c]);
     }
-    paste_box(out.add_channel(aov::channel(face, "confidence", "Y"), PixelType::Half), width,
-              dst.confidence, crop.box);
+    add_window(out, aov::channel(face, "confidence", "Y"), PixelType::Half, crop.box,
+               planes_out[6]);
     aov::set_sh(out, face, r.light);
     out.metadata().set_float(aov::attribute(face, "shCondition"), float(r.worst_condition));
     return r;
@@ -199,7 +210,8 @@ Image begin_aov_image(const Image& photo, const PhotoPlanes& planes, const Color
         out.add_channel("A", *a);
         out.find("A")->set_type(PixelType::Half);
     } else {
-        out.add_channel("A", PixelType::Half, 1.0f);
+        // Opaque: a window of nothing with 1 outside, so the constant costs no memory.
+        add_window(out, "A", PixelType::Half, Box2i{}, nullptr, 1.0f);
     }
 
     const std::string ws =
@@ -215,12 +227,12 @@ Image begin_aov_image(const Image& photo, const PhotoPlanes& planes, const Color
     return out;
 }
 
-void write_face(Image& out, int face, const PhotoPlanes& planes, const RasterResult& raster,
+void write_face(Image& out, int face, const PhotoPlanes& planes, RasterResult&& raster,
                 const FitResult& fit, const Landmarks& landmarks, const DecomposeOptions& options,
                 const FaceModel& model, FaceStageTimes times)
 {
-    // The raster covers the face's region only: the full-frame layers are their outside value
-    // (0, or kRasterFarDepth for Z) with the region pasted in.
+    // The raster covers the face's region only: its planes become windowed layers (the box
+    // stored, 0 — or kRasterFarDepth for Z — outside), taken over without a copy.
     const Box2i box{raster.x0, raster.y0, raster.x0 + raster.width - 1,
                     raster.y0 + raster.height - 1};
     const int width = out.width();
@@ -228,10 +240,10 @@ void write_face(Image& out, int face, const PhotoPlanes& planes, const RasterRes
         const char* layer;
         const char* comp;
         PixelType type;
-        const std::vector<float>* pixels;
+        std::vector<float>* pixels;
         float outside;
     };
-    const Layer layers[] = {
+    Layer layers[] = {
         {"N", "X", PixelType::Half, &raster.normal_x, 0.0f},
         {"N", "Y", PixelType::Half, &raster.normal_y, 0.0f},
         {"N", "Z", PixelType::Half, &raster.normal_z, 0.0f},
@@ -241,9 +253,12 @@ void write_face(Image& out, int face, const PhotoPlanes& planes, const RasterRes
         {"Z", "", PixelType::Float, &raster.depth, kRasterFarDepth},
         {"mask", "A", PixelType::Half, &raster.mask, 0.0f},
     };
-    for (const Layer& l : layers)
-        paste_box(out.add_channel(aov::channel(face, l.layer, l.comp), l.type, l.outside), width,
-                  l.pixels->data(), box);
+    std::shared_ptr<const float> geometry[8];
+    for (std::size_t i = 0; i < 8; ++i) {
+        const Layer& l = layers[i];
+        geometry[i] = share(std::move(*l.pixels));
+        add_window(out, aov::channel(face, l.layer, l.comp), l.type, box, geometry[i], l.outside);
+    }
 
     RefineResult refined;
     if (options.refine) {
@@ -255,10 +270,10 @@ void write_face(Image& out, int face, const PhotoPlanes& planes, const RasterRes
     const auto t = Clock::now();
     FaceCrop crop;
     crop.box = box;
-    crop.normal[0] = raster.normal_x.data();
-    crop.normal[1] = raster.normal_y.data();
-    crop.normal[2] = raster.normal_z.data();
-    crop.mask = raster.mask.data();
+    crop.normal[0] = geometry[0].get();
+    crop.normal[1] = geometry[1].get();
+    crop.normal[2] = geometry[2].get();
+    crop.mask = geometry[7].get();
     std::shared_ptr<float> refined_normals[3];
     if (options.refine) {
         // The solve sees the refined normals (refine_aov rewrote N in `out`), not the raster's.

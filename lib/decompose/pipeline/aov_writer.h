@@ -34,8 +34,9 @@ Image begin_aov_image(const Image& photo, const PhotoPlanes& planes, const Color
 
 /// Solves lighting and albedo for one face on its rasterised geometry (a crop_to_roi raster that
 /// holds the whole face) and writes all of that face's layers and attributes (face 1
-/// unprefixed, face N as "faceN.").
-void write_face(Image& out, int face, const PhotoPlanes& planes, const RasterResult& raster,
+/// unprefixed, face N as "faceN."). The layers are windowed channels of the face's box; the
+/// raster's planes are taken over (moved from).
+void write_face(Image& out, int face, const PhotoPlanes& planes, RasterResult&& raster,
                 const FitResult& fit, const Landmarks& landmarks, const DecomposeOptions& options,
                 const FaceModel& model, FaceStageTimes times);
 

@@ -222,7 +222,7 @@ Image Decomposer::decompose(const Image& photo, const ColorConfig& color,
         if (raster.bbox.empty())
             throw Error(name + ": the fitted face " + std::to_string(face) + " covers no pixel");
 
-        write_face(out, face, planes, raster, fit, faces[i], options, m_impl->model, ft);
+        write_face(out, face, planes, std::move(raster), fit, faces[i], options, m_impl->model, ft);
         smooth_face_light(out, face, options, pose_json);
     }
     add_total_time(out, ms_since(t_total));

@@ -46,11 +46,28 @@ struct Box2i {
 /// mapped with transparent huge pages: on these VMs touching fresh memory costs ~4 ms per MB with
 /// 4 KiB pages and a tenth of that with 2 MiB pages, which dominates a 9 MP decomposition.
 FACERELIGHT_API std::shared_ptr<float> allocate_pixels(std::size_t count);
-/// The same, filled with +0.0f. Large buffers cost nothing until written: their fresh pages read
-/// as zero, so the untouched outside of a face layer never becomes resident memory.
+/// The same, filled with +0.0f, without writing them: fresh pages read as zero. (On these VMs the
+/// kernel's shared zero page is not used: *reading* a fresh page costs as much as writing it;
+/// see the windowed channels of Channel.)
 FACERELIGHT_API std::shared_ptr<float> allocate_zeroed_pixels(std::size_t count);
 
+/// The stored part of a windowed channel: the pixels of `box` (pixel coordinates relative to the
+/// data window's top-left, inclusive), row-major, box.width() floats a row, and one value for
+/// every pixel outside the box. A face layer is its face's box, 0 (or far, for Z) elsewhere.
+struct ChannelWindow {
+    Box2i box;
+    int frame_width = 0, frame_height = 0;  // of the image
+    float outside = 0.0f;
+    std::shared_ptr<const float> pixels;
+};
+
 /// One named channel: width × height floats, row-major.
+///
+/// A channel is either a full plane or *windowed* (ChannelWindow): only a box of it is stored.
+/// data() of a windowed channel builds the full plane on first use (once, thread-safe) and
+/// returns it; code that knows windows (the EXR writer) reads window() instead and never pays
+/// for the outside. On these VMs every fresh page costs several ms per MB whether it is read or
+/// written (no shared zero page), so a 9 MP decomposition keeps its 16 face layers windowed.
 class FACERELIGHT_API Channel {
 public:
     Channel();
@@ -58,6 +75,8 @@ public:
     Channel(std::string name, PixelType type, std::size_t count, float fill = 0.0f);
     /// A channel that takes over `pixels` without copying them.
     Channel(std::string name, PixelType type, std::vector<float>&& pixels);
+    /// A windowed channel of frame_width × frame_height pixels holding `window` (not copied).
+    Channel(std::string name, PixelType type, ChannelWindow window);
 
     const std::string& name() const { return m_name; }
     void set_name(std::string name) { m_name = std::move(name); }
@@ -65,15 +84,21 @@ public:
     void set_type(PixelType type) { m_type = type; }
     std::size_t size() const;
 
+    /// The full plane (built on first use for a windowed channel).
     const float* data() const;
-    /// Writable pixels; detaches from any copy that shares them.
+    /// Writable pixels of the full plane; detaches from any copy that shares them. A windowed
+    /// channel becomes a full one.
     float* mutable_data();
+    /// The stored window, or nullptr for a full plane.
+    const ChannelWindow* window() const;
 
 private:
+    struct Lazy;
     std::string m_name;
     PixelType m_type = PixelType::Half;
     std::size_t m_size = 0;
-    std::shared_ptr<float> m_data;  // see pixel_buffer.cpp: large buffers use huge pages
+    std::shared_ptr<float> m_data;   // see pixel_buffer.cpp: large buffers use huge pages
+    std::shared_ptr<Lazy> m_window;  // windowed channels: the window and its full plane
 };
 
 /// One header attribute, with its type as an OIIO TypeDesc string ("int", "float", "float[27]",

@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 using namespace facerelight;
 namespace fs = std::filesystem;
@@ -116,4 +118,46 @@ TEST(ImageIO, EightBitOutputQuantises)
     EXPECT_EQ(info.bits_per_sample, 8);
     EXPECT_NEAR(back.find("R")->data()[0], 128.0f / 255.0f, 1e-6);
     EXPECT_EQ(back.find("G")->data()[0], 1.0f);
+}
+
+TEST(ImageIO, WindowedChannelsWriteAsTheirFullPlanes)
+{
+    // The writer packs a windowed layer from its box and its outside value; the file must hold
+    // exactly what the full plane holds (half and float layers, a far outside, a NaN made 0).
+    const int w = 41, h = 23;
+    const Box2i box{5, 17, 30, 22};  // touches the bottom edge
+    auto pixels = std::make_shared<std::vector<float>>();
+    for (int i = 0; i < box.width() * box.height(); ++i) pixels->push_back(0.25f + 0.5f * float(i));
+    (*pixels)[3] = std::nanf("");
+    const std::shared_ptr<const float> shared(pixels, pixels->data());
+    Image windowed(w, h);
+    windowed.add_channel("R", PixelType::Half, 0.5f);
+    for (auto [name, type, outside] :
+         {std::tuple{"N.X", PixelType::Half, 0.0f}, std::tuple{"Z", PixelType::Float, 1e30f}}) {
+        ChannelWindow win;
+        win.box = box;
+        win.frame_width = w;
+        win.frame_height = h;
+        win.outside = outside;
+        win.pixels = shared;
+        windowed.add_channel(name, Channel(name, type, win));
+    }
+    Image full = windowed;
+    for (Channel& c : full.channels()) c.mutable_data();  // plain planes, same values
+    const std::string dir = test::scratch_dir();
+    const WriteReport ra = write_image(dir + "/windowed.exr", windowed);
+    const WriteReport rb = write_image(dir + "/full.exr", full);
+    EXPECT_EQ(ra.nan_samples, 2u);
+    EXPECT_EQ(rb.nan_samples, 2u);
+    ASSERT_NE(windowed.find("Z")->window(), nullptr);  // the writer did not build the plane
+    const Image a = read_image(dir + "/windowed.exr");
+    const Image b = read_image(dir + "/full.exr");
+    for (const char* name : {"R", "N.X", "Z"}) {
+        const float* pa = a.find(name)->data();
+        const float* pb = b.find(name)->data();
+        for (int i = 0; i < w * h; ++i) ASSERT_EQ(pa[i], pb[i]) << name << " " << i;
+    }
+    EXPECT_EQ(a.find("Z")->data()[0], 1e30f);
+    EXPECT_EQ(a.find("Z")->data()[17 * w + 5], 0.25f);
+    EXPECT_EQ(a.find("N.X")->data()[17 * w + 8], 0.0f);  // the NaN
 }
