@@ -9,6 +9,9 @@
 #include <facerelight/parallel.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace facerelight {
@@ -49,6 +52,59 @@ void premultiply(float* r, float* g, float* b, const float* a, std::int64_t n)
             g[i] *= a[i];
             b[i] *= a[i];
         }
+}
+
+/// The distinct values of one plane: a direct-mapped table from a float's bits to its index in
+/// `values` (a collision only adds a duplicate). NaN is never looked up: each one is its own entry.
+struct DistinctValues {
+    static constexpr int kBits = 12;
+    static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;  // a NaN pattern: never a key
+    std::vector<std::uint32_t> key = std::vector<std::uint32_t>(std::size_t(1) << kBits, kEmpty);
+    std::vector<std::uint32_t> ref = std::vector<std::uint32_t>(std::size_t(1) << kBits, 0);
+    std::vector<float> values;
+    std::vector<std::uint32_t> index;  // per sample: its entry in `values`
+
+    void build(const float* p, std::int64_t n)
+    {
+        index.resize(std::size_t(n));
+        for (std::int64_t i = 0; i < n; ++i) {
+            std::uint32_t b;
+            std::memcpy(&b, p + i, sizeof b);
+            const std::uint32_t s = (b * 2654435761u) >> (32 - kBits);
+            if (key[s] != b || std::isnan(p[i])) {
+                key[s] = b;
+                ref[s] = std::uint32_t(values.size());
+                values.push_back(p[i]);
+            }
+            index[std::size_t(i)] = ref[s];
+        }
+    }
+};
+
+/// apply_band for a processor without channel crosstalk: the processor runs once on the
+/// distinct values of each plane (packed into its own plane of one batch: with no crosstalk the
+/// other planes do not matter) and every sample takes the result for its value. The output is
+/// the processor's, sample for sample; a band of an 8-bit photo has at most 256 values a plane.
+void apply_distinct(const PreparedProcessor& processor, float* const* planes, int nplanes,
+                    std::int64_t n)
+{
+    DistinctValues d[3];
+    std::size_t most = 0;
+    for (int c = 0; c < nplanes; ++c) {
+        d[c].build(planes[c], n);
+        most = std::max(most, d[c].values.size());
+    }
+    std::vector<float> batch(most * 3, 0.0f);
+    float* q[3] = {batch.data(), batch.data() + most, batch.data() + 2 * most};
+    for (int c = 0; c < nplanes; ++c) std::copy(d[c].values.begin(), d[c].values.end(), q[c]);
+    for (int c = nplanes; c < 3; ++c) std::copy(q[0], q[0] + most, q[c]);  // grey: as before
+    OCIO::PlanarImageDesc desc(q[0], q[1], q[2], nullptr, long(most), 1);
+    processor.cpu->apply(desc);
+    for (int c = 0; c < nplanes; ++c) {
+        float* p = planes[c];
+        const std::uint32_t* idx = d[c].index.data();
+        for (std::int64_t i = 0; i < n; ++i) p[i] = q[c][idx[i]];
+    }
 }
 
 }  // namespace
@@ -102,6 +158,7 @@ PreparedProcessor prepare(const OCIO::ConstProcessorRcPtr& processor)
     p.cpu = processor->getDefaultCPUProcessor();
     // Matrices commute with premultiplication; curves and display transforms do not.
     p.linear = is_matrix_only(processor);
+    p.per_channel = !processor->hasChannelCrosstalk();
     return p;
 }
 
@@ -112,6 +169,14 @@ void apply_band(const PreparedProcessor& processor, const RgbPlanes& planes, int
     float* r = planes.r;
     float* g = planes.g;
     float* b = planes.b;
+    if (processor.per_channel) {
+        const bool unpremult = planes.a && !processor.linear;
+        if (unpremult) unpremultiply(r, g, b, planes.a, n);
+        float* p[3] = {r, g, b};
+        apply_distinct(processor, p, planes.grey() ? 1 : 3, n);
+        if (unpremult) premultiply(r, g, b, planes.a, n);
+        return;
+    }
     std::vector<float> grey_g, grey_b;
     if (planes.grey()) {
         grey_g.assign(r, r + n);

@@ -62,6 +62,10 @@ struct PreparedProcessor {
     OCIO::ConstCPUProcessorRcPtr cpu;
     bool noop = true;
     bool linear = true;  // matrix-only: applied to premultiplied values directly
+    /// No channel crosstalk: each output channel is a function of the same input channel alone,
+    /// so apply_band computes each distinct input value once (a photo read from an 8-bit file
+    /// holds at most 256 per channel) and reuses the processor's own result for the rest.
+    bool per_channel = false;
 };
 PreparedProcessor prepare(const OCIO::ConstProcessorRcPtr& processor);
 

@@ -5,6 +5,7 @@
 #include "color_test_util.h"
 #include "test_data.h"
 
+#include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/imageio.h>
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include <vector>
 
 using namespace facerelight;
+namespace OCIO = OCIO_NAMESPACE;
 
 namespace {
 
@@ -316,4 +318,49 @@ TEST(ColorConvert, ChromaticitiesOfKnownSpaces)
     EXPECT_FLOAT_EQ((*ap1)[0], 0.713f);
     EXPECT_FLOAT_EQ((*ap1)[6], 0.32168f);
     EXPECT_FALSE(c.chromaticities("Rec.709 - Camera"));
+}
+
+TEST(ColorConvert, PerChannelConversionIsTheProcessorSampleForSample)
+{
+    // A processor without channel crosstalk runs once per distinct value of a band (an 8-bit
+    // photo has at most 256 a channel): the result must be OCIO's own, sample for sample, for
+    // repeated codes, arbitrary floats, negatives, NaN and infinities alike.
+    const ColorConfig c = test::shipped_config();
+    const int w = 613, h = 301;  // several bands, a ragged last one
+    std::vector<float> values(std::size_t(w) * h);
+    std::uint32_t seed = 12345;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        seed = seed * 1664525u + 1013904223u;
+        const std::uint32_t k = seed >> 8;
+        values[i] = i % 7 == 0 ? float(k % 100000) * 1e-4f - 2.0f : float(k % 256) / 255.0f;
+    }
+    values[17] = std::nanf("");
+    values[18] = INFINITY;
+    values[19] = -INFINITY;
+    Image img(w, h);
+    float* planes[3];
+    for (int ch = 0; ch < 3; ++ch) {
+        planes[ch] = img.add_channel(std::string(1, "RGB"[ch]), PixelType::Float);
+        for (std::size_t i = 0; i < values.size(); ++i)
+            planes[ch][i] = values[(i * std::size_t(ch + 1)) % values.size()];
+    }
+    std::vector<float> want[3];
+    for (int ch = 0; ch < 3; ++ch) want[ch].assign(planes[ch], planes[ch] + values.size());
+    auto config = OCIO::Config::CreateFromFile(c.path().c_str());
+    auto cpu =
+        config->getProcessor("sRGB - Texture", "Linear Rec.709 (sRGB)")->getDefaultCPUProcessor();
+    OCIO::PlanarImageDesc desc(want[0].data(), want[1].data(), want[2].data(), nullptr, w, h);
+    cpu->apply(desc);
+
+    convert(img, c, "sRGB - Texture", "Linear Rec.709 (sRGB)");
+    for (int ch = 0; ch < 3; ++ch) {
+        const float* p = img.find(std::string(1, "RGB"[ch]))->data();
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            if (std::isnan(want[ch][i])) {
+                ASSERT_TRUE(std::isnan(p[i])) << ch << " " << i;
+                continue;
+            }
+            ASSERT_EQ(p[i], want[ch][i]) << ch << " " << i << " input " << values[i];
+        }
+    }
 }
