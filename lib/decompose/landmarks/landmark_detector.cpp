@@ -246,7 +246,9 @@ void ShapeModel::read_dlib_file(const std::string& path)
         for (const auto& tree : forest) leaves += tree.leaf_values.size();
     const std::size_t dims = 2 * std::size_t(f.parts);
     f.leaf_count = leaves;
-    f.leaf_values = allocate_pixels(std::max<std::size_t>(1, leaves * dims));
+    const std::shared_ptr<float> leaf_values =
+        allocate_pixels(std::max<std::size_t>(1, leaves * dims));
+    f.leaf_values = leaf_values;
     f.cascade_trees.push_back(0);
     f.cascade_features.push_back(0);
     f.tree_splits.push_back(0);
@@ -270,7 +272,7 @@ void ShapeModel::read_dlib_file(const std::string& path)
             for (const auto& v : tree.leaf_values) {
                 if (std::size_t(v.size()) != dims)
                     throw dlib::serialization_error("leaf of the wrong size");
-                float* dst = f.leaf_values.get() + leaf * dims;
+                float* dst = leaf_values.get() + leaf * dims;
                 for (std::size_t k = 0; k < dims; ++k) dst[k] = v(long(k));
                 ++leaf;
             }

@@ -9,6 +9,7 @@
 #include <facerelight/parallel.h>
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -225,6 +226,8 @@ std::string predictor_cache_path(const std::string& model_path)
         .string();
 }
 
+static_assert(sizeof(CacheHeader) % 4 == 0, "the payload's floats follow the header aligned");
+
 bool read_predictor_cache(const std::string& model_path, FlatPredictor& out)
 {
     const std::string path = predictor_cache_path(model_path);
@@ -240,10 +243,22 @@ bool read_predictor_cache(const std::string& model_path, FlatPredictor& out)
               h.source_mtime_ns == stamp.mtime_ns && h.source_sample_hash == stamp.sample_hash &&
               h.payload_bytes == std::uint64_t(st.st_size) - sizeof h && h.payload_bytes % 4 == 0 &&
               h.parts > 0 && h.parts < 100000;
-    std::shared_ptr<float> payload;
+    // The payload is the file mapped read-only: its pages come from the page cache, where
+    // reading it into fresh memory cost ~2–3 ms per MB on these VMs (67 MB for dlib's model).
+    // The cache is replaced by rename, never rewritten in place, so the mapping stays valid.
+    std::shared_ptr<const float> payload;
     if (ok) {
-        payload = allocate_pixels(std::size_t(h.payload_bytes / 4));
-        ok = read_all(fd, payload.get(), std::size_t(h.payload_bytes), sizeof h);
+        const std::size_t length = std::size_t(st.st_size);
+        void* m = ::mmap(nullptr, length, PROT_READ, MAP_PRIVATE, fd, 0);
+        if (m == MAP_FAILED) {
+            ok = false;
+        } else {
+            ::madvise(m, length, MADV_WILLNEED);
+            auto* base = static_cast<const unsigned char*>(m);
+            payload =
+                std::shared_ptr<const float>(reinterpret_cast<const float*>(base + sizeof h),
+                                             [m, length](const float*) { ::munmap(m, length); });
+        }
     }
     ::close(fd);
     if (!ok) return false;
@@ -272,7 +287,7 @@ bool read_predictor_cache(const std::string& model_path, FlatPredictor& out)
     if (payload_hash(payload.get(), at * 4, payload.get() + at, (words - at) * 4) != h.payload_hash)
         return false;
     p.leaf_count = std::size_t(h.leaves);
-    p.leaf_values = std::shared_ptr<float>(payload, payload.get() + at);
+    p.leaf_values = std::shared_ptr<const float>(payload, payload.get() + at);
     try {
         p.validate("landmark model cache " + path);
     } catch (const Error&) {

@@ -39,7 +39,7 @@ struct FlatPredictor {
     std::vector<std::uint32_t> split_feature;     // per split: 2 feature indices (of its cascade)
     std::vector<float> split_threshold;           // per split
     /// leaves × 2·parts floats; a huge-page buffer when large (allocate_pixels).
-    std::shared_ptr<float> leaf_values;
+    std::shared_ptr<const float> leaf_values;
     std::size_t leaf_count = 0;
 
     std::size_t cascades() const { return cascade_trees.empty() ? 0 : cascade_trees.size() - 1; }
