@@ -47,51 +47,6 @@ void for_face_pixels(const FaceFrame& f, const Fn& fn)
     });
 }
 
-std::uint32_t as_bits(float v)
-{
-    std::uint32_t u;
-    std::memcpy(&u, &v, sizeof u);
-    return u;
-}
-
-float from_bits(std::uint32_t u)
-{
-    float v;
-    std::memcpy(&v, &u, sizeof v);
-    return v;
-}
-
-// One row of the SH pass: dst_c += B(n)·L_c where the normal is not (0, 0, 0). Branch-free (an
-// integer mask keeps the old value outside the face, bit for bit), so the compiler vectorises
-// it; each pixel sees the same operations in the same order whatever the blocking.
-// An AVX2 clone where the CPU has it (Debian builds for plain x86-64); AVX2 has no FMA, so both
-// clones compute the same roundings.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void shade_sh_row(float* __restrict r, float* __restrict g, float* __restrict b,
-                  const float* __restrict nx, const float* __restrict ny,
-                  const float* __restrict nz, int n, const float* __restrict L)
-{
-    for (int i = 0; i < n; ++i) {
-        const float x = nx[i], y = ny[i], z = nz[i];
-        float basis[9];
-        sh_basis(x, y, z, basis);
-        float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f;
-        for (int t = 0; t < 9; ++t) {
-            s0 += basis[t] * L[t];
-            s1 += basis[t] * L[9 + t];
-            s2 += basis[t] * L[18 + t];
-        }
-        const std::uint32_t keep =
-            ((as_bits(x) | as_bits(y) | as_bits(z)) & 0x7fffffffu) ? 0xffffffffu : 0u;
-        const float r1 = r[i] + s0, g1 = g[i] + s1, b1 = b[i] + s2;
-        r[i] = from_bits((as_bits(r1) & keep) | (as_bits(r[i]) & ~keep));
-        g[i] = from_bits((as_bits(g1) & keep) | (as_bits(g[i]) & ~keep));
-        b[i] = from_bits((as_bits(b1) & keep) | (as_bits(b[i]) & ~keep));
-    }
-}
-
 }  // namespace
 
 void shade_sh(ShadingBuffers& out, const FaceFrame& frame, const ShLight& light)
@@ -99,13 +54,15 @@ void shade_sh(ShadingBuffers& out, const FaceFrame& frame, const ShLight& light)
     count_pass_execution(PassKind::DiffuseSh);
     const ShLight L = light;
     const float* const* N = frame.layers.normal;
+    // One row at a time through the SH module's kernel: dst_c += B(n)·L_c where the normal is
+    // not (0, 0, 0), the old value kept bit for bit outside the face.
     parallel_for(0, frame.height, kRows, [&](std::int64_t j0, std::int64_t j1) {
         for (std::int64_t j = j0; j < j1; ++j) {
             const std::size_t g = frame.global(0, int(j));
             const std::size_t k = std::size_t(j) * std::size_t(frame.width);
-            shade_sh_row(out.shading[0].data() + k, out.shading[1].data() + k,
-                         out.shading[2].data() + k, N[0] + g, N[1] + g, N[2] + g, frame.width,
-                         L.c.data());
+            sh_shade_span(out.shading[0].data() + k, out.shading[1].data() + k,
+                          out.shading[2].data() + k, N[0] + g, N[1] + g, N[2] + g,
+                          std::size_t(frame.width), L, ShadeMode::Accumulate);
         }
     });
 }

@@ -103,6 +103,16 @@ FACERELIGHT_API void sh_shade(float* dst_r, float* dst_g, float* dst_b, const fl
                               const float* ny, const float* nz, std::size_t count,
                               const ShLight& light);
 
+/// How sh_shade_span stores its result: replacing dst (0 outside the face) or adding to it
+/// (dst unchanged outside), as a relight pass summing several lights does.
+enum class ShadeMode { Overwrite, Accumulate };
+
+/// The kernel behind sh_shade for callers that split the work themselves: `count` pixels on the
+/// calling thread. Bit-identical to sh_shade for Overwrite, however the pixels are split.
+FACERELIGHT_API void sh_shade_span(float* dst_r, float* dst_g, float* dst_b, const float* nx,
+                                   const float* ny, const float* nz, std::size_t count,
+                                   const ShLight& light, ShadeMode mode);
+
 /// Camera-space unit direction of a light at azimuth/elevation (degrees, DESIGN §4):
 /// (sin A·cos E, sin E, cos A·cos E).
 FACERELIGHT_API Eigen::Vector3f direction_from_azimuth_elevation(float azimuth_deg,
