@@ -27,9 +27,11 @@
 
 namespace facerelight {
 
-/// Version of this interface. Bump on any change to the types in this header or session.h.
+/// Version of this interface. Bump on any change to the types in this header or session.h, or
+/// to the layout of the Image and Channel that cross it.
 /// 2: CommandContext::frame() (where in a sequence a command runs).
-inline constexpr int kPluginApiVersion = 2;
+/// 3: windowed channels (Channel::window()); a plugin built before them would misread Channel.
+inline constexpr int kPluginApiVersion = 3;
 
 /// One `:key=value` option of a command.
 struct OptionSpec {
