@@ -4,6 +4,7 @@
 #include <facerelight/face_model.h>
 #include <facerelight/fit.h>
 
+#include "synthetic_landmarks.h"
 #include "test_data.h"
 
 #include <gtest/gtest.h>
@@ -11,55 +12,10 @@
 #include <random>
 
 using namespace facerelight;
-
-namespace {
-
-const FaceModel& sfm()
-{
-    static const FaceModel model = load_face_model(test::shared_path("models/sfm"));
-    return model;
-}
-
-Eigen::VectorXf random_identity(const FaceModel& m, unsigned seed)
-{
-    std::mt19937 rng(seed);
-    std::normal_distribution<float> g(0.0f, 0.7f);
-    Eigen::VectorXf a(m.num_components());
-    for (int k = 0; k < a.size(); ++k) a[k] = g(rng);
-    return a;
-}
-
-// The mapped landmarks of a face (identity alpha, no expression) seen at a pose, with noise.
-Eigen::Matrix2Xf landmarks(const FaceModel& m, const Eigen::VectorXf& alpha, const Camera& cam,
-                           float noise_px, std::mt19937& rng)
-{
-    std::normal_distribution<float> n(0.0f, noise_px);
-    const Eigen::VectorXf s = model_shape(m, alpha, Eigen::VectorXf::Zero(m.num_expressions()));
-    Eigen::Matrix2Xf lm = Eigen::Matrix2Xf::Constant(2, 68, std::nanf(""));
-    for (const auto& lv : m.landmark_vertices)
-        lm.col(lv.landmark - 1) =
-            cam.project(s.segment<3>(3 * lv.vertex)) + Eigen::Vector2f(n(rng), n(rng));
-    return lm;
-}
-
-Camera camera_at(float yaw, float pitch)
-{
-    Camera c;
-    c.rotation = rotation_from_pose(yaw, pitch, 0.0f);
-    c.scale = 1.8f;
-    c.translation = {320.0f, 300.0f};
-    return c;
-}
-
-FitOptions landmark_only()
-{
-    FitOptions o;
-    o.front_contour = false;
-    o.occluding_contour = false;
-    return o;
-}
-
-}  // namespace
+using test::camera_at;
+using test::landmark_only;
+using test::random_identity;
+using test::sfm;
 
 TEST(FitFixedIdentity, SolvesOnlyCameraAndExpression)
 {
@@ -69,7 +25,7 @@ TEST(FitFixedIdentity, SolvesOnlyCameraAndExpression)
     const Eigen::VectorXf truth = random_identity(m, 4);
     std::mt19937 rng(1);
     const Camera cam = camera_at(-22, 6);
-    const Eigen::Matrix2Xf lm = landmarks(m, truth, cam, 0.0f, rng);
+    const Eigen::Matrix2Xf lm = test::synthetic_landmarks(m, truth, cam, 0.0f, rng);
     FitOptions o = landmark_only();
     o.fixed_shape = truth;
     const FitResult fixed = fitter.fit(lm, 640, 600, o);

@@ -6,6 +6,7 @@
 #include <facerelight/rasterize.h>
 #include <facerelight/shot.h>
 
+#include "../fit/synthetic_landmarks.h"
 #include "test_data.h"
 
 #include <gtest/gtest.h>
@@ -15,45 +16,12 @@
 #include <random>
 
 using namespace facerelight;
+using test::camera_at;
+using test::landmark_only;
+using test::random_identity;
+using test::sfm;
 
 namespace {
-
-const FaceModel& sfm()
-{
-    static const FaceModel model = load_face_model(test::shared_path("models/sfm"));
-    return model;
-}
-
-Eigen::VectorXf random_identity(const FaceModel& m, unsigned seed)
-{
-    std::mt19937 rng(seed);
-    std::normal_distribution<float> g(0.0f, 0.7f);
-    Eigen::VectorXf a(m.num_components());
-    for (int k = 0; k < a.size(); ++k) a[k] = g(rng);
-    return a;
-}
-
-// The mapped landmarks of a face (identity alpha, no expression) seen at a pose, with noise.
-Eigen::Matrix2Xf landmarks(const FaceModel& m, const Eigen::VectorXf& alpha, const Camera& cam,
-                           float noise_px, std::mt19937& rng)
-{
-    std::normal_distribution<float> n(0.0f, noise_px);
-    const Eigen::VectorXf s = model_shape(m, alpha, Eigen::VectorXf::Zero(m.num_expressions()));
-    Eigen::Matrix2Xf lm = Eigen::Matrix2Xf::Constant(2, 68, std::nanf(""));
-    for (const auto& lv : m.landmark_vertices)
-        lm.col(lv.landmark - 1) =
-            cam.project(s.segment<3>(3 * lv.vertex)) + Eigen::Vector2f(n(rng), n(rng));
-    return lm;
-}
-
-Camera camera_at(float yaw, float pitch)
-{
-    Camera c;
-    c.rotation = rotation_from_pose(yaw, pitch, 0.0f);
-    c.scale = 1.8f;
-    c.translation = {320.0f, 300.0f};
-    return c;
-}
 
 // RMS distance (mm) between the shapes of two identities.
 double shape_rms(const FaceModel& m, const Eigen::VectorXf& a, const Eigen::VectorXf& b)
@@ -76,14 +44,6 @@ double normal_error_deg(const FaceModel& m, const Eigen::VectorXf& a, const Eige
     return sum / double(na.cols()) * 180.0 / M_PI;
 }
 
-FitOptions landmark_only()
-{
-    FitOptions o;
-    o.front_contour = false;
-    o.occluding_contour = false;
-    return o;
-}
-
 }  // namespace
 
 TEST(ShotIdentity, NormalEquationsAreTheLandmarkEnergy)
@@ -94,8 +54,9 @@ TEST(ShotIdentity, NormalEquationsAreTheLandmarkEnergy)
     const FaceModel& m = sfm();
     std::mt19937 rng(5);
     const Camera cam = camera_at(15, -5);
-    const FitResult fit = FaceFitter(m).fit(landmarks(m, random_identity(m, 2), cam, 1.0f, rng),
-                                            640, 600, landmark_only());
+    const FitResult fit =
+        FaceFitter(m).fit(test::synthetic_landmarks(m, random_identity(m, 2), cam, 1.0f, rng), 640,
+                          600, landmark_only());
     Eigen::MatrixXd G;
     Eigen::VectorXd h;
     identity_normal_equations(m, fit, G, h);
@@ -146,8 +107,8 @@ TEST(ShotIdentity, JointIdentityOfSeveralViewsIsAsGoodAsEachFrameAndOneForAll)
         double per_frame = 0.0, per_frame_n = 0.0;
         for (std::size_t i = 0; i < std::size(yaws); ++i) {
             const Camera cam = camera_at(yaws[i], 0.4f * yaws[i]);
-            const FitResult fit =
-                fitter.fit(landmarks(m, truth, cam, 1.5f, rng), 640, 600, landmark_only());
+            const FitResult fit = fitter.fit(test::synthetic_landmarks(m, truth, cam, 1.5f, rng),
+                                             640, 600, landmark_only());
             per_frame += shape_rms(m, fit.shape, truth);
             per_frame_n += normal_error_deg(m, fit.shape, truth);
             shot.add_identity(keys[i], 1, fit, m);
