@@ -1,5 +1,6 @@
 // The accuracy metrics (accuracy_metrics.h).
 #include "accuracy_metrics.h"
+#include "../yale/si_rmse.h"
 
 #include <algorithm>
 #include <cmath>
@@ -43,15 +44,7 @@ AngleStats normal_error(const float* const e[3], const float* const r[3], const 
 
 double si_rmse(const std::vector<double>& a, const std::vector<double>& b)
 {
-    double ab = 0, aa = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        ab += a[i] * b[i];
-        aa += a[i] * a[i];
-    }
-    const double s = aa > 0 ? ab / aa : 0.0;
-    double e = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) e += (s * a[i] - b[i]) * (s * a[i] - b[i]);
-    return a.empty() ? 0.0 : std::sqrt(e / double(a.size()));
+    return bench::si_rmse(a, b);
 }
 
 double si_rmse_rgb(const float* const e[3], const float* const r[3], const float* mask,

@@ -1,5 +1,6 @@
 // The Extended Yale B relighting protocol (yale_protocol.h).
 #include "yale_protocol.h"
+#include "si_rmse.h"
 
 #include <facerelight/error.h>
 #include <facerelight/image_io.h>
@@ -89,15 +90,7 @@ Subject load_subject(const std::string& dir, const std::string& name,
 
 double si_rmse(const std::vector<double>& a, const std::vector<double>& b)
 {
-    double ab = 0, aa = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        ab += a[i] * b[i];
-        aa += a[i] * a[i];
-    }
-    const double scale = aa > 0 ? ab / aa : 0.0;
-    double e = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) e += (scale * a[i] - b[i]) * (scale * a[i] - b[i]);
-    return a.empty() ? 0.0 : std::sqrt(e / double(a.size()));
+    return bench::si_rmse(a, b);
 }
 
 namespace {
