@@ -247,6 +247,40 @@ std::string png_structure_problem(const std::string& path)
     }
 }
 
+/// Bytes OpenEXR 3.1 reads for a value of a fixed-size attribute type (it ignores the size field
+/// for these), or 0 for the types whose value is as long as the size field says (string,
+/// stringvector, floatvector, unknown types) or has a shape of its own (chlist, preview).
+int exr_fixed_value_size(const std::string& type)
+{
+    static const std::pair<const char*, int> sizes[] = {{"box2i", 16},
+                                                        {"box2f", 16},
+                                                        {"v2i", 8},
+                                                        {"v2f", 8},
+                                                        {"v2d", 16},
+                                                        {"v3i", 12},
+                                                        {"v3f", 12},
+                                                        {"v3d", 24},
+                                                        {"m33f", 36},
+                                                        {"m33d", 72},
+                                                        {"m44f", 64},
+                                                        {"m44d", 128},
+                                                        {"int", 4},
+                                                        {"float", 4},
+                                                        {"double", 8},
+                                                        {"compression", 1},
+                                                        {"lineOrder", 1},
+                                                        {"envmap", 1},
+                                                        {"deepImageState", 1},
+                                                        {"chromaticities", 32},
+                                                        {"keycode", 28},
+                                                        {"timecode", 8},
+                                                        {"rational", 8},
+                                                        {"tiledesc", 9}};
+    for (const auto& [name, bytes] : sizes)
+        if (type == name) return bytes;
+    return 0;
+}
+
 // OpenEXR allocates what a header attribute claims before reading it (a 1.8 GB "opaque"
 // attribute in a 300-byte file, found by fuzz_aov_exr), and sizes its chunk offset tables from
 // the data window. So a file that starts with the EXR magic number has its headers walked first:
@@ -283,6 +317,13 @@ std::string exr_structure_problem(const std::string& path, std::int64_t max_pixe
         return false;
     };
     const std::string truncated = "truncated EXR: the file ends inside its header";
+    // A name for a one-line message: control and non-ASCII bytes as '?'.
+    auto printable = [](std::string v) {
+        for (char& c : v)
+            if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e)
+                c = '?';
+        return v;
+    };
     for (int part = 0;; ++part) {
         std::string name, type;
         if (!read_name(name)) return truncated;
@@ -297,10 +338,10 @@ std::string exr_structure_problem(const std::string& path, std::int64_t max_pixe
             const std::int64_t size = le32(size_bytes);
             const std::int64_t at = std::int64_t(std::ftell(f));
             if (size < 0 || size > file_size - at)
-                return "corrupt EXR: header attribute '" + name + "' claims " +
+                return "corrupt EXR: header attribute '" + printable(name) + "' claims " +
                        std::to_string(size) + " bytes at byte " + std::to_string(at) + " of a " +
                        std::to_string(file_size) + "-byte file";
-            if (name == "dataWindow" && type == "box2i" && size == 16) {
+            if (name == "dataWindow" && type == "box2i") {  // read at 16 bytes, whatever size says
                 unsigned char box[16];
                 if (std::fread(box, 1, 16, f) != 16) return truncated;
                 const std::int64_t w = std::int64_t(le32(box + 8)) - le32(box) + 1;
@@ -318,6 +359,21 @@ std::string exr_structure_problem(const std::string& path, std::int64_t max_pixe
                     if (channel.empty()) break;
                     if (std::fseek(f, 16, SEEK_CUR) != 0) return truncated;
                 }
+            } else if (const int fixed = exr_fixed_value_size(type); fixed > 0) {
+                // A value of a fixed-size type is read at its own size, whatever the size field
+                // says: walking `size` bytes instead would lose step with OpenEXR, which then
+                // takes the bytes after it for an attribute that this walk never checked.
+                if (std::fseek(f, fixed, SEEK_CUR) != 0) return truncated;
+            } else if (type == "preview") {
+                // Width and height, then width × height RGBA bytes that OpenEXR allocates first.
+                unsigned char wh[8];
+                if (std::fread(wh, 1, 8, f) != 8) return truncated;
+                const std::int64_t pw = std::uint32_t(le32(wh)), ph = std::uint32_t(le32(wh + 4));
+                const std::int64_t left = file_size - at - 8;
+                if (ph > 0 && pw > left / 4 / ph)
+                    return "corrupt EXR: a " + std::to_string(pw) + "x" + std::to_string(ph) +
+                           " preview image in a " + std::to_string(file_size) + "-byte file";
+                if (std::fseek(f, long(pw * ph * 4), SEEK_CUR) != 0) return truncated;
             } else if (std::fseek(f, long(size), SEEK_CUR) != 0) {
                 return truncated;
             }

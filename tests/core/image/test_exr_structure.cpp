@@ -135,3 +135,28 @@ TEST(ExrStructure, HeaderCutShortIsTruncated)
     const std::string e = error_of(write_bytes("cut.exr", bytes));
     EXPECT_NE(e.find("truncated EXR"), std::string::npos) << e;
 }
+
+TEST(ExrStructure, FixedSizeValuesAreWalkedAtTheirOwnSize)
+{
+    // OpenEXR reads a box2i (int, v3f, …) at its natural size whatever the size field says. A walk
+    // that trusted the size field here (1040) would skip the huge attribute OpenEXR reads next
+    // (found by fuzz_aov_exr: a 1.5 GB allocation from a 4 kB file).
+    std::string bytes = kMagic;
+    append_attribute(bytes, "displayWindow", "box2i", 1040, le32s({0, 0, 9, 9}));
+    append_attribute(bytes, "pixelAspectRatio", "float", 64, le32s({0x3f800000}));
+    append_attribute(bytes, std::string("\x01", 1), "", 0x59300000, "xxxx");
+    bytes += std::string(1100, '\0');  // enough bytes for the misread size to look plausible
+    const std::string e = error_of(write_bytes("fixed-size-desync.exr", bytes));
+    EXPECT_NE(e.find("header attribute '?' claims 1496317952 bytes"), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+}
+
+TEST(ExrStructure, PreviewLargerThanTheFileIsRefused)
+{
+    // A preview's width × height × 4 bytes are allocated before they are read.
+    std::string bytes = kMagic;
+    append_attribute(bytes, "preview", "preview", 8, le32s({60000, 60000}));
+    bytes += '\0';
+    const std::string e = error_of(write_bytes("huge-preview.exr", bytes));
+    EXPECT_NE(e.find("a 60000x60000 preview image"), std::string::npos) << e;
+}
