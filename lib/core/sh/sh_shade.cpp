@@ -22,9 +22,29 @@ float from_bits(std::uint32_t u)
     return v;
 }
 
-/// Pixels [0, n) of one span. Branch-free (the outside test is a bit mask), so the compiler
-/// vectorises it; every pixel sees the same operations in the same order as sh_basis followed
-/// by the row dot products, so the results do not depend on how the pixels are blocked.
+/// B(n)·L of one pixel per channel, and its inside mask: all ones unless n is (0, 0, 0) (either
+/// sign of zero), an integer mask rather than a float compare, which the compiler may not turn
+/// into a select (it could trap).
+__attribute__((always_inline)) inline std::uint32_t shade_pixel(float x, float y, float z,
+                                                                const float* __restrict L,
+                                                                float s[3])
+{
+    float basis[9];
+    sh_basis(x, y, z, basis);
+    s[0] = s[1] = s[2] = 0.0f;
+    for (int k = 0; k < 9; ++k) {
+        s[0] += basis[k] * L[k];
+        s[1] += basis[k] * L[9 + k];
+        s[2] += basis[k] * L[18 + k];
+    }
+    return ((as_bits(x) | as_bits(y) | as_bits(z)) & 0x7fffffffu) ? 0xffffffffu : 0u;
+}
+
+/// Pixels [0, n) of one span. Branch-free, so the compiler vectorises it; every pixel sees the
+/// same operations in the same order as sh_basis followed by the row dot products, so the
+/// results do not depend on how the pixels are blocked. Outside the face, Overwrite writes +0
+/// and Accumulate keeps what is there; the two loops are separate so that each stays a plain
+/// vectorisable loop.
 // An AVX2 clone where the CPU has it (Debian builds for plain x86-64); AVX2 has no FMA, so both
 // clones compute the same roundings.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -34,45 +54,22 @@ void shade_block(float* __restrict r, float* __restrict g, float* __restrict b,
                  const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
                  std::int64_t n, const float* __restrict L, bool accumulate)
 {
-    // (0, 0, 0) (either sign of zero) is outside: an integer mask rather than a float compare,
-    // which the compiler may not turn into a select (it could trap). Outside, Overwrite writes
-    // +0 and Accumulate keeps what is there. The two loops are separate so that each stays a
-    // plain vectorisable loop.
+    float* const dst[3] = {r, g, b};
     if (accumulate) {
         for (std::int64_t i = 0; i < n; ++i) {
-            const float x = nx[i], y = ny[i], z = nz[i];
-            float basis[9];
-            sh_basis(x, y, z, basis);
-            float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f;
-            for (int k = 0; k < 9; ++k) {
-                s0 += basis[k] * L[k];
-                s1 += basis[k] * L[9 + k];
-                s2 += basis[k] * L[18 + k];
+            float s[3];
+            const std::uint32_t keep = shade_pixel(nx[i], ny[i], nz[i], L, s);
+            for (int c = 0; c < 3; ++c) {
+                const float sum = dst[c][i] + s[c];
+                dst[c][i] = from_bits((as_bits(sum) & keep) | (as_bits(dst[c][i]) & ~keep));
             }
-            const std::uint32_t bits = (as_bits(x) | as_bits(y) | as_bits(z)) & 0x7fffffffu;
-            const std::uint32_t keep = bits ? 0xffffffffu : 0u;
-            const float r1 = r[i] + s0, g1 = g[i] + s1, b1 = b[i] + s2;
-            r[i] = from_bits((as_bits(r1) & keep) | (as_bits(r[i]) & ~keep));
-            g[i] = from_bits((as_bits(g1) & keep) | (as_bits(g[i]) & ~keep));
-            b[i] = from_bits((as_bits(b1) & keep) | (as_bits(b[i]) & ~keep));
         }
         return;
     }
     for (std::int64_t i = 0; i < n; ++i) {
-        const float x = nx[i], y = ny[i], z = nz[i];
-        float basis[9];
-        sh_basis(x, y, z, basis);
-        float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f;
-        for (int k = 0; k < 9; ++k) {
-            s0 += basis[k] * L[k];
-            s1 += basis[k] * L[9 + k];
-            s2 += basis[k] * L[18 + k];
-        }
-        const std::uint32_t bits = (as_bits(x) | as_bits(y) | as_bits(z)) & 0x7fffffffu;
-        const std::uint32_t keep = bits ? 0xffffffffu : 0u;
-        r[i] = from_bits(as_bits(s0) & keep);
-        g[i] = from_bits(as_bits(s1) & keep);
-        b[i] = from_bits(as_bits(s2) & keep);
+        float s[3];
+        const std::uint32_t keep = shade_pixel(nx[i], ny[i], nz[i], L, s);
+        for (int c = 0; c < 3; ++c) dst[c][i] = from_bits(as_bits(s[c]) & keep);
     }
 }
 
