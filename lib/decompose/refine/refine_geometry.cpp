@@ -40,6 +40,10 @@ void validate(const RefineOutputs& dst, const RefineInputs& src, const RefineOpt
         if (!src.rgb[c] || !src.normal[c])
             throw Error("refine_geometry: R, G, B and N.X, N.Y, N.Z are required");
     if (!src.position_z || !src.mask) throw Error("refine_geometry: P.Z and the mask are required");
+    const int albedo_planes =
+        (src.albedo[0] != nullptr) + (src.albedo[1] != nullptr) + (src.albedo[2] != nullptr);
+    if (albedo_planes != 0 && albedo_planes != 3)
+        throw Error("refine_geometry: a known albedo needs all three planes (R, G, B)");
     if (!(src.scale > 0.0f) || !std::isfinite(src.scale))
         throw Error("refine_geometry: the face's scale (px/mm) must be > 0");
     (void)dst;
@@ -283,6 +287,7 @@ RefineResult refine_geometry(const RefineOutputs& dst, const RefineInputs& src,
         Planes normal;
         ShadingModel model;
         model.intensity_scale = mean_intensity;
+        const bool known_albedo = !grid.known_albedo.empty();
         for (int round = 0; round < options.iterations; ++round) {
             // 1. Lighting and confidence of the current normals.
             t = Clock::now();
@@ -296,25 +301,48 @@ RefineResult refine_geometry(const RefineOutputs& dst, const RefineInputs& src,
             in.count = grid.cells();
             in.width = grid.width;
             in.height = grid.height;
-            AlbedoOutputs out;
-            out.confidence = confidence.data();
-            const AlbedoResult lit = estimate_albedo(out, in, lighting);
-            model.light = options.known_light ? *options.known_light : lit.light;
+            // With a known albedo the lighting's confidence would judge the image against the
+            // lighting's own albedo estimate: the robust weight against the known albedo takes
+            // its place (saturated and near-black pixels stay out through grid.valid).
+            AlbedoResult lit;
+            if (known_albedo) {
+                for (std::size_t i = 0; i < grid.cells(); ++i) confidence[i] = face_mask[i];
+            } else {
+                AlbedoOutputs out;
+                out.confidence = confidence.data();
+                lit = estimate_albedo(out, in, lighting);
+            }
+            if (options.known_light) {
+                model.light = *options.known_light;
+            } else if (known_albedo) {
+                std::vector<float> lw(grid.cells());
+                for (std::size_t i = 0; i < grid.cells(); ++i)
+                    lw[i] = face_mask[i] * grid.known_albedo[i] * robust[i];
+                model.light = known_albedo_light(grid, normal, lw);
+            } else {
+                model.light = lit.light;
+            }
             result.timings.lighting_ms += ms_since(t);
 
-            // 2. Smooth albedo, robust and albedo-edge weights.
+            // 2. Albedo (smooth, or the known one), robust and albedo-edge weights. A known
+            // albedo explains its own edges: no albedo-edge weight then.
             t = Clock::now();
             const Planes shading = cell_shading(grid, normal, model.light);
-            if (round == 0) edge = albedo_edge_weights(grid, shading, options.edge_scale);
+            if (round == 0)
+                edge = known_albedo ? std::vector<float>(grid.cells(), 1.0f)
+                                    : albedo_edge_weights(grid, shading, options.edge_scale);
             std::vector<float> base(grid.cells(), 0.0f);
             for (std::size_t i = 0; i < grid.cells(); ++i)
                 if (grid.face[i])
                     base[i] = grid.valid[i] * edge[i] * fade[i] *
-                              std::pow(std::max(confidence[i], 0.0f), options.confidence_power);
+                              std::pow(std::max(confidence[i], 0.0f), options.confidence_power) *
+                              (known_albedo ? grid.known_albedo[i] : 1.0f);
             std::vector<float> w(grid.cells());
             for (std::size_t i = 0; i < grid.cells(); ++i) w[i] = base[i] * robust[i];
-            model.albedo =
-                smooth_albedo(grid, shading, w, double(options.albedo_sigma) * grid.face_size);
+            model.albedo = known_albedo
+                               ? grid.albedo
+                               : smooth_albedo(grid, shading, w,
+                                               double(options.albedo_sigma) * grid.face_size);
             robust = robust_weights(grid, model.albedo, shading, base, options.robust_scale,
                                     options.robust_floor);
             for (std::size_t i = 0; i < grid.cells(); ++i) w[i] = base[i] * robust[i];

@@ -44,6 +44,11 @@ Grid make_grid(const RefineInputs& src, float mask_threshold, int solve_size, fl
     }
     g.face.assign(n, 0);
     g.valid.assign(n, 0.0f);
+    const bool with_albedo = src.albedo[0] && src.albedo[1] && src.albedo[2];
+    if (with_albedo) {
+        for (auto& a : g.albedo) a.assign(n, 0.0f);
+        g.known_albedo.assign(n, 0.0f);
+    }
     auto flat = [&](int x, int y) {
         const std::size_t i = std::size_t(y) * W + x;
         for (int c = 0; c < 3; ++c) {
@@ -60,8 +65,8 @@ Grid make_grid(const RefineInputs& src, float mask_threshold, int solve_size, fl
     parallel_for(0, g.height, 8, [&](std::int64_t r0, std::int64_t r1) {
         for (int gy = int(r0); gy < int(r1); ++gy)
             for (int gx = 0; gx < g.width; ++gx) {
-                double sum_rgb[3] = {0, 0, 0}, sum_n[3] = {0, 0, 0};
-                int inside = 0, usable = 0;
+                double sum_rgb[3] = {0, 0, 0}, sum_n[3] = {0, 0, 0}, sum_a[3] = {0, 0, 0};
+                int inside = 0, usable = 0, known = 0;
                 for (int y = g.y0 + gy * k; y < g.y0 + (gy + 1) * k; ++y) {
                     if (y < 0 || y >= H) continue;
                     for (int x = g.x0 + gx * k; x < g.x0 + (gx + 1) * k; ++x) {
@@ -78,6 +83,15 @@ Grid make_grid(const RefineInputs& src, float mask_threshold, int solve_size, fl
                             sum_n[c] += v[3 + c];
                         }
                         ++inside;
+                        if (with_albedo) {
+                            const float a[3] = {src.albedo[0][i], src.albedo[1][i],
+                                                src.albedo[2][i]};
+                            if (a[0] > 0 && a[1] > 0 && a[2] > 0 && std::isfinite(a[0]) &&
+                                std::isfinite(a[1]) && std::isfinite(a[2])) {
+                                for (int c = 0; c < 3; ++c) sum_a[c] += a[c];
+                                ++known;
+                            }
+                        }
                         const bool saturated =
                             v[0] >= saturation || v[1] >= saturation || v[2] >= saturation;
                         const bool black =
@@ -96,6 +110,10 @@ Grid make_grid(const RefineInputs& src, float mask_threshold, int solve_size, fl
                 }
                 g.face[ci] = 1;
                 g.valid[ci] = float(usable) / float(inside);
+                if (with_albedo && known > 0) {
+                    for (int c = 0; c < 3; ++c) g.albedo[c][ci] = float(sum_a[c] / known);
+                    g.known_albedo[ci] = float(known) / float(inside);
+                }
             }
     });
     for (std::uint8_t f : g.face) g.face_cells += f;

@@ -27,6 +27,11 @@ struct Grid {
     /// px, so per grid step too); face = 1 for cells at least half covered by face pixels;
     /// dist_px = distance (px) from the cell centre to the nearest non-face cell centre.
     std::array<std::vector<float>, 3> rgb, normal;
+    /// With RefineInputs::albedo: per face cell the mean known albedo of its pixels where it is
+    /// known (> 0 and finite in every channel), and known_albedo = the fraction of its face
+    /// pixels where it is; empty planes otherwise.
+    std::array<std::vector<float>, 3> albedo;
+    std::vector<float> known_albedo;
     std::vector<float> p_ref, q_ref;
     std::vector<std::uint8_t> face;
     /// Per face cell: the fraction of its face pixels that carry shading — not saturated (any

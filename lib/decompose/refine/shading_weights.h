@@ -15,6 +15,11 @@ namespace facerelight::refine_detail {
 
 using Planes = std::array<std::vector<float>, 3>;
 
+/// With a known albedo (Grid::albedo): the weighted least-squares SH lighting of
+/// I_c = ρ_c · B(n)·L_c over the face cells with weight > 0 (known_albedo_light.cpp).
+FACERELIGHT_API ShLight known_albedo_light(const Grid& grid, const Planes& normal,
+                                           const std::vector<float>& weight);
+
 /// Shading s_c = B(n)·L_c of the face cells (0 elsewhere).
 Planes cell_shading(const Grid& grid, const Planes& normal, const ShLight& light);
 

@@ -109,6 +109,13 @@ struct RefineInputs {
     const float* normal[3] = {nullptr, nullptr, nullptr};  // fitted unit N.X, N.Y, N.Z
     const float* position_z = nullptr;                     // fitted P.Z (px)
     const float* mask = nullptr;                           // matte coverage in [0, 1]
+    /// Optional: a known linear albedo (R, G, B; e.g. from a multi-light capture or a scan), used
+    /// instead of step 2's smooth albedo; pixels where it is ≤ 0 or not finite carry no data
+    /// weight. With it, step 1's lighting (unless RefineOptions::known_light) is the weighted
+    /// least-squares SH lighting of I = albedo · B(n) · L over the face, and the robust weight
+    /// against the known albedo replaces the lighting's confidence and the albedo-edge weight.
+    /// All three planes or none.
+    const float* albedo[3] = {nullptr, nullptr, nullptr};
     int width = 0, height = 0;
     /// The face's scale in px/mm (facerelight:camera), for the bound on the change (> 0).
     float scale = 0.0f;

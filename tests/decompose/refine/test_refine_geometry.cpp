@@ -123,6 +123,74 @@ TEST(RefineGeometry, AlbedoEdgesDoNotBecomeBumps)
     EXPECT_LT(r.result.max_change_px, 1.0);
 }
 
+TEST(RefineGeometry, AKnownAlbedoExplainsItsFeaturesAndLeavesTheNose)
+{
+    // A nose the fit lacks, under a darker patch of skin (stubble) that covers it, and dark brows.
+    // Without the albedo the patch's edges are albedo edges and the nose's shading is partly
+    // taken for albedo; given the albedo (as from a multi-light capture), the lighting comes from
+    // it, its features are no bumps and the nose is recovered much better.
+    const int size = 160;
+    auto albedo = [&](double x, double y, int c) {
+        const double u = x / size, v = y / size;
+        const bool brow = v > 0.33 && v < 0.37 && ((u > 0.3 && u < 0.45) || (u > 0.55 && u < 0.7));
+        const double du = u - 0.5, dv = v - 0.55;
+        if (brow) return 0.15;
+        if (du * du + dv * dv < 0.1 * 0.1) return c == 0 ? 0.45 : 0.35;
+        return 0.6;
+    };
+    const HeightScene s =
+        make_height_scene([&](double x, double y) { return 0.4 * nose(x, y, size); }, albedo,
+                          test::test_light(), size);
+    std::vector<float> known[3];
+    for (int c = 0; c < 3; ++c) {
+        known[c].resize(s.count());
+        for (int y = 0; y < size; ++y)
+            for (int x = 0; x < size; ++x)
+                known[c][std::size_t(y) * size + x] = float(albedo(x, y, c));
+    }
+    RefineOptions o;
+    o.solve_size = 0;
+    const Refined unknown = run(s, o);
+    Refined r;
+    for (int c = 0; c < 3; ++c) r.n[c] = s.ref_n[c];
+    r.h = s.ref_h;
+    RefineOutputs dst;
+    for (int c = 0; c < 3; ++c) dst.normal[c] = r.n[c].data();
+    dst.position_z = r.h.data();
+    RefineInputs in = s.inputs();
+    for (int c = 0; c < 3; ++c) in.albedo[c] = known[c].data();
+    r.result = refine_geometry(dst, in, o);
+    const double before = test::mean_angle(s.ref_n, s.true_n, s.mask);
+    const double without = test::mean_angle(unknown.n, s.true_n, s.mask);
+    const double with = test::mean_angle(r.n, s.true_n, s.mask);
+    EXPECT_LT(with, 0.8 * before) << "before " << before << "°, with the albedo " << with << "°";
+    EXPECT_LT(with, 0.9 * without) << "without the albedo " << without << "°, with " << with << "°";
+    // The brows stay flat.
+    double brow_change = 0;
+    for (int y = int(0.33 * size) + 1; y < int(0.37 * size); ++y)
+        for (int x = int(0.3 * size) + 1; x < int(0.45 * size); ++x)
+            brow_change = std::max(brow_change, angle_deg(r.n, s.ref_n, std::size_t(y) * size + x));
+    EXPECT_LT(brow_change, 3.0);
+    // The lighting was solved with the known albedo: on the face's normals it shades like the
+    // scene's light (its coefficients need not match one by one: a hemisphere of normals cannot
+    // tell the constant term from part of the z² one).
+    const ShLight truth = test::test_light();
+    double sum_err = 0, sum_ref = 0;
+    for (std::size_t i = 0; i < s.count(); ++i) {
+        if (s.mask[i] <= 0.5f) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double a =
+                r.result.light.shade(c, s.true_n[0][i], s.true_n[1][i], s.true_n[2][i]);
+            const double b = truth.shade(c, s.true_n[0][i], s.true_n[1][i], s.true_n[2][i]);
+            sum_err += std::abs(a - b);
+            sum_ref += std::abs(b);
+        }
+    }
+    EXPECT_LT(sum_err / sum_ref, 0.03);
+    for (std::size_t i = 0; i < s.count(); ++i)
+        ASSERT_TRUE(std::isfinite(r.n[0][i] + r.n[1][i] + r.n[2][i] + r.h[i]));
+}
+
 TEST(RefineGeometry, StaysWithinTheBound)
 {
     const int size = 160;
@@ -329,6 +397,9 @@ TEST(RefineGeometry, RejectsBadInputsAndOptions)
     o = {};
     o.depth_steps = 0;
     EXPECT_THROW(refine_geometry(dst, s.inputs(), o), Error);
+    in = s.inputs();
+    in.albedo[0] = s.rgb[0].data();  // a known albedo is all three planes or none
+    EXPECT_THROW(refine_geometry(dst, in), Error);
 }
 
 TEST(RefineGrid, CatmullRomInterpolatesWithExactDerivatives)
