@@ -1,7 +1,7 @@
 // refine_eval: accuracy and cost of the shading-based geometry refinement (refine.h) with the
 // REAL pipeline on Extended Yale B (protocol: docs/REFERENCE_FIGURES.md, bench/yale).
 //
-//   refine_eval [--data DIR] [--threads N] [--repeat N] [--sweep] [--csv FILE]
+//   refine_eval [--data DIR] [--threads N] [--repeat N] [--sweep] [--bounds] [--csv FILE]
 //               [--portrait FILE]... [--set KEY=VALUE]... [--verbose]
 //
 // Per subject the frontal image A+000E+00 (PGM / 255, linear) is padded by 60 px of constant 0.5
@@ -12,6 +12,9 @@
 //            on the AOV's N, scale-invariant RMSE against the real photo, mean over 28 targets;
 //   true-albedo relight  the same with the PS albedo (the "true albedo on this geometry" figure
 //            of REFERENCE_FIGURES.md: 0.0819 / 0.0831 / 0.1018 / 0.0872 on the unrefined eos fit).
+// --bounds refines the unrefined AOV again with oracle knowledge (the source's true light, the PS
+// albedo as a known albedo, both; the best global rotation of the fitted normals first) and
+// prints what each would buy — how much of the fit's error the photo can explain at all.
 // --sweep varies iterations, solve size and the regularisation weights, prints a Markdown table
 // and, with --csv, writes one CSV row per (variant, subject) — the columns are documented in
 // docs/refine.md. --portrait FILE (repeatable) times the refinement on a larger face too (time
@@ -25,8 +28,10 @@
 #include <facerelight/error.h>
 #include <facerelight/image_io.h>
 #include <facerelight/parallel.h>
+#include <facerelight/refine.h>
 #include <facerelight/sh.h>
 
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -77,31 +82,39 @@ double json_number(const nlohmann::json& j, const char* a, const char* b = nullp
     return v.contains(b) && v[b].is_number() ? v[b].get<double>() : 0.0;
 }
 
-Metrics evaluate(const yale::Subject& s, const Image& aov)
+/// Pairs (Yale pixel, AOV pixel) of the evaluation mask: matte > 0.5 ∩ PS-valid ∩ source > 0.05.
+void evaluation_pixels(const yale::Subject& s, const float* mask, int aov_width,
+                       std::vector<std::size_t>& in_s, std::vector<std::size_t>& in_aov)
 {
-    Metrics m;
-    const aov::FaceLayers f = aov::face_layers(aov, 1, aov::kNormals | aov::kAlbedo | aov::kMask);
-    const int W = aov.width();
-    std::vector<std::size_t> in_aov, in_s;
     for (int y = 0; y < s.height; ++y)
         for (int x = 0; x < s.width; ++x) {
             const std::size_t i = std::size_t(y) * s.width + x;
-            const std::size_t j = std::size_t(y + kPad) * W + (x + kPad);
-            if (s.mask[i] > 0.5f && f.mask[j] > 0.5f) {
+            const std::size_t j = std::size_t(y + kPad) * aov_width + (x + kPad);
+            if (s.mask[i] > 0.5f && mask[j] > 0.5f) {
                 in_s.push_back(i);
                 in_aov.push_back(j);
             }
         }
+}
+
+double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b)
+{
+    const double c = a.dot(b) / std::max(a.norm() * b.norm(), 1e-12);
+    return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+Metrics evaluate(const yale::Subject& s, const Image& aov)
+{
+    Metrics m;
+    const aov::FaceLayers f = aov::face_layers(aov, 1, aov::kNormals | aov::kAlbedo | aov::kMask);
+    std::vector<std::size_t> in_aov, in_s;
+    evaluation_pixels(s, f.mask, aov.width(), in_s, in_aov);
     m.pixels = in_s.size();
     std::vector<double> angles;
     for (std::size_t k = 0; k < in_s.size(); ++k) {
         const std::size_t i = in_s[k], j = in_aov[k];
-        const double a[3] = {f.normal[0][j], f.normal[1][j], f.normal[2][j]};
-        const double b[3] = {s.nx[i], s.ny[i], s.nz[i]};
-        const double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-        const double lb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
-        const double c = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / std::max(la * lb, 1e-12);
-        angles.push_back(std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI);
+        angles.push_back(angle_deg(Eigen::Vector3d(f.normal[0][j], f.normal[1][j], f.normal[2][j]),
+                                   Eigen::Vector3d(s.nx[i], s.ny[i], s.nz[i])));
     }
     if (!angles.empty()) {
         double sum = 0;
@@ -145,6 +158,123 @@ Metrics evaluate(const yale::Subject& s, const Image& aov)
         }
     }
     return m;
+}
+
+/// What the data can and cannot say (--bounds): the mean normal error of the fit after two
+/// oracle corrections that use the photometric-stereo normals themselves.
+struct OracleBounds {
+    double rotation = 0;  // the best single rotation of all fitted normals (Kabsch), applied
+    double rotation_deg = 0;
+    double slant = 0;  // the PS slant (angle to the view axis) with the fitted azimuth
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // that rotation
+};
+
+OracleBounds oracle_bounds(const yale::Subject& s, const Image& aov)
+{
+    const aov::FaceLayers f = aov::face_layers(aov, 1, aov::kNormals | aov::kMask);
+    std::vector<std::size_t> in_s, in_aov;
+    evaluation_pixels(s, f.mask, aov.width(), in_s, in_aov);
+    OracleBounds b;
+    if (in_s.empty()) return b;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t k = 0; k < in_s.size(); ++k) {
+        const Eigen::Vector3d a(f.normal[0][in_aov[k]], f.normal[1][in_aov[k]],
+                                f.normal[2][in_aov[k]]);
+        const Eigen::Vector3d p(s.nx[in_s[k]], s.ny[in_s[k]], s.nz[in_s[k]]);
+        cov += p * a.transpose();
+    }
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+    const Eigen::Matrix3d R = svd.matrixU() * d * svd.matrixV().transpose();
+    b.rotation_deg = Eigen::AngleAxisd(R).angle() * 180.0 / M_PI;
+    b.R = R;
+    for (std::size_t k = 0; k < in_s.size(); ++k) {
+        const Eigen::Vector3d a(f.normal[0][in_aov[k]], f.normal[1][in_aov[k]],
+                                f.normal[2][in_aov[k]]);
+        const Eigen::Vector3d p(s.nx[in_s[k]], s.ny[in_s[k]], s.nz[in_s[k]]);
+        b.rotation += angle_deg(R * a, p);
+        const double az = std::atan2(a.y(), a.x());
+        const double sl = std::acos(std::clamp(p.z() / std::max(p.norm(), 1e-12), -1.0, 1.0));
+        const Eigen::Vector3d m(std::sin(sl) * std::cos(az), std::sin(sl) * std::sin(az),
+                                std::cos(sl));
+        b.slant += angle_deg(m, p);
+    }
+    b.rotation /= double(in_s.size());
+    b.slant /= double(in_s.size());
+    return b;
+}
+
+/// The AOV with its normals turned by R (the oracle pose correction; P.Z is left alone, which the
+/// refinement reads only as the height it adds its change to).
+Image rotate_normals(const Image& aov, const Eigen::Matrix3d& R)
+{
+    Image out = aov;
+    const char* xyz[3] = {"X", "Y", "Z"};
+    float* n[3];
+    for (int c = 0; c < 3; ++c) n[c] = out.find("N", xyz[c])->mutable_data();
+    const float* mask = out.find("mask", "A")->data();
+    for (std::size_t i = 0; i < out.pixel_count(); ++i) {
+        if (!(mask[i] > 0.0f)) continue;
+        const Eigen::Vector3d v = R * Eigen::Vector3d(n[0][i], n[1][i], n[2][i]);
+        for (int c = 0; c < 3; ++c) n[c][i] = float(v[c]);
+    }
+    return out;
+}
+
+/// Refines the unrefined AOV `aov` (a copy) with oracle knowledge: the source's true light (the
+/// directional A+000E+00 light as SH-9, intensity 1) and/or the PS albedo as a known albedo.
+Image refine_with_oracle(const yale::Subject& s, const Image& aov, const RefineOptions& base,
+                         bool known_light, bool known_albedo)
+{
+    Image out = aov;
+    RefineOptions o = base;
+    if (known_light) o.known_light = sh_directional(s.lights[std::size_t(s.source)].direction);
+    std::vector<float> albedo;
+    if (known_albedo) {
+        albedo.assign(out.pixel_count(), 0.0f);
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+                const std::size_t i = std::size_t(y) * s.width + x;
+                if (s.ps_valid[i] > 0.5f)
+                    albedo[std::size_t(y + kPad) * out.width() + (x + kPad)] = s.ps_albedo[i];
+            }
+    }
+    if (!known_albedo) {
+        refine_aov(out, 1, o);
+        return out;
+    }
+    const auto cam = out.metadata().get_floats("facerelight:camera");
+    const float* m = cam->data();
+    RefineOutputs dst;
+    RefineInputs src;
+    const char* xyz[3] = {"X", "Y", "Z"};
+    for (int c = 0; c < 3; ++c) {
+        dst.normal[c] = out.find("N", xyz[c])->mutable_data();
+        src.normal[c] = dst.normal[c];
+        src.albedo[c] = albedo.data();
+    }
+    dst.position_z = out.find("P", "Z")->mutable_data();
+    src.position_z = dst.position_z;
+    const aov::FaceLayers in = aov::face_layers(out, 1, aov::kBeauty | aov::kMask);
+    for (int c = 0; c < 3; ++c) src.rgb[c] = in.rgb[c];
+    src.mask = in.mask;
+    src.width = out.width();
+    src.height = out.height();
+    src.scale = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+    refine_geometry(dst, src, o);
+    return out;
+}
+
+/// The options the --bounds table also runs with: more rounds, a wider albedo and a weaker pull
+/// toward the fit (the best of a hand search on these subjects; see docs/refine.md).
+RefineOptions loose_options(RefineOptions o)
+{
+    o.iterations = 8;
+    o.fidelity = 0.02f;
+    o.albedo_sigma = 0.06f;
+    o.smoothness = 8e-4f;
+    return o;
 }
 
 struct Variant {
@@ -258,7 +388,7 @@ int main(int argc, char** argv)
     std::string data = default_data_dir(), csv_path;
     std::vector<std::string> portraits;
     int threads = 0, repeats = 3;
-    bool sweep = false, verbose = false;
+    bool sweep = false, verbose = false, bounds = false;
     std::vector<std::string> sets;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -276,12 +406,14 @@ int main(int argc, char** argv)
             sweep = true;
         else if (a == "--verbose")
             verbose = true;
+        else if (a == "--bounds")
+            bounds = true;
         else if (a == "--set" && i + 1 < argc)
             sets.push_back(argv[++i]);
         else {
             std::fprintf(stderr,
                          "usage: refine_eval [--data DIR] [--threads N] [--repeat N] [--sweep] "
-                         "[--csv FILE] [--portrait FILE]...\n");
+                         "[--bounds] [--csv FILE] [--portrait FILE]... [--set KEY=VALUE]...\n");
             return 2;
         }
     }
@@ -300,6 +432,11 @@ int main(int argc, char** argv)
             subjects.push_back(yale::load_subject(data, name, lights));
             photos.push_back(padded_source(subjects.back(), color.working_space()));
         }
+        auto run_aov = [&](std::size_t k) {
+            DecomposeOptions o;
+            o.refine = false;
+            return decomposer.decompose(photos[k], color, o);
+        };
         auto run = [&](std::size_t k, const Variant& v, int reps) {
             DecomposeOptions o;
             o.refine = v.refine;
@@ -348,6 +485,52 @@ int main(int argc, char** argv)
         std::printf("| mean | | %.2f | %.2f | %+.1f%% | %.4f | %.4f | %.4f | %.4f | 0.0885 | |\n",
                     sums[0], sums[1], 100.0 * (sums[1] / sums[0] - 1.0), sums[2], sums[3], sums[4],
                     sums[5]);
+
+        if (bounds) {
+            std::printf(
+                "\n## What the data allow: the fit, refined as shipped, and with oracle knowledge "
+                "(mean normal error vs PS, °)\n\n"
+                "| subject | fit | refine | refine, true light | refine, true albedo | refine, "
+                "true light + albedo | same 4 with loose options | oracle: best global rotation "
+                "of the fit (angle) | oracle rotation, then refine with true light + albedo | "
+                "oracle: PS slant, fitted azimuth |\n"
+                "|---|---|---|---|---|---|---|---|---|---|\n");
+            double sum[12] = {};
+            const RefineOptions loose = loose_options(base);
+            for (std::size_t k = 0; k < subjects.size(); ++k) {
+                const Image aov = run_aov(k);
+                const OracleBounds ob = oracle_bounds(subjects[k], aov);
+                double e[10];
+                e[0] = evaluate(subjects[k], aov).normal_mean;
+                int n = 1;
+                for (const RefineOptions* o : {static_cast<const RefineOptions*>(&base), &loose})
+                    for (int mode = 0; mode < 4; ++mode)
+                        e[n++] = evaluate(subjects[k], refine_with_oracle(subjects[k], aov, *o,
+                                                                          mode & 1, mode & 2))
+                                     .normal_mean;
+                const double posed =
+                    evaluate(subjects[k], refine_with_oracle(subjects[k], rotate_normals(aov, ob.R),
+                                                             base, true, true))
+                        .normal_mean;
+                std::printf(
+                    "| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f / %.2f / %.2f / %.2f "
+                    "| %.2f (%.1f°) | %.2f | %.2f |\n",
+                    subjects[k].name.c_str(), e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8],
+                    ob.rotation, ob.rotation_deg, posed, ob.slant);
+                for (int i = 0; i < 9; ++i) sum[i] += e[i] / double(subjects.size());
+                sum[9] += ob.rotation / double(subjects.size());
+                sum[10] += ob.slant / double(subjects.size());
+                sum[11] += posed / double(subjects.size());
+            }
+            auto pct = [&](double v) { return 100.0 * (v / sum[0] - 1.0); };
+            std::printf(
+                "| mean | %.2f | %.2f (%+.1f%%) | %.2f (%+.1f%%) | %.2f (%+.1f%%) | %.2f "
+                "(%+.1f%%) | %.2f / %.2f / %.2f / %.2f (%+.1f%% / %+.1f%% / %+.1f%% / "
+                "%+.1f%%) | %.2f (%+.1f%%) | %.2f (%+.1f%%) | %.2f (%+.1f%%) |\n",
+                sum[0], sum[1], pct(sum[1]), sum[2], pct(sum[2]), sum[3], pct(sum[3]), sum[4],
+                pct(sum[4]), sum[5], sum[6], sum[7], sum[8], pct(sum[5]), pct(sum[6]), pct(sum[7]),
+                pct(sum[8]), sum[9], pct(sum[9]), sum[11], pct(sum[11]), sum[10], pct(sum[10]));
+        }
 
         if (sweep) {
             std::FILE* csv = nullptr;
