@@ -9,6 +9,8 @@ target_compile_definitions(bench_fit PRIVATE FACERELIGHT_SOURCE_DIR="${PROJECT_S
 # bench_rasterize: the rasteriser at image sizes up to 9 MP.
 add_executable(bench_rasterize bench_rasterize.cpp)
 target_link_libraries(bench_rasterize PRIVATE facerelight_decompose benchmark::benchmark)
+# The unit icosphere of the render tests.
+target_include_directories(bench_rasterize PRIVATE ${PROJECT_SOURCE_DIR}/tests/decompose/render)
 
 # bench_relight: each relight pass type, time per megapixel.
 add_executable(bench_relight bench_relight.cpp)

@@ -9,19 +9,8 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 fr=${1:-$here/build/bin/facerelight}
 out=${2:-$here/docs/pictures}
-src=$here/build/demo-data/astronaut.png
-[ -f "$src" ] || src=/usr/lib/python3/dist-packages/skimage/data/astronaut.png
-[ -f "$src" ] || { echo "make_pictures.sh: no astronaut.png (run scripts/setup.sh)" >&2; exit 1; }
-font=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-mkdir -p "$out"
-export OPENIMAGEIO_DEBUG=0
-
-label() {  # label IN OUT TEXT
-  oiiotool "$1" --text:x=6:y=18:size=15:font=$font:color=1,1,1:shadow=1 "$3" -o "$2"
-}
-crop=136x170+156+48  # the astronaut's face (her matte's box, grown)
+me=make_pictures.sh
+. "$here/scripts/pictures_common.sh"
 
 "$fr" "$src" --decompose -o "$tmp/face.exr"
 oiiotool "$src" --cut $crop -o "$tmp/in.png"

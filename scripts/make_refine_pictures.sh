@@ -10,19 +10,8 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 fr=${1:-$here/build/bin/facerelight}
 out=${2:-$here/docs/pictures}
 style=${3:-rembrandt}
-src=$here/build/demo-data/astronaut.png
-[ -f "$src" ] || src=/usr/lib/python3/dist-packages/skimage/data/astronaut.png
-[ -f "$src" ] || { echo "make_refine_pictures.sh: no astronaut.png (run scripts/setup.sh)" >&2; exit 1; }
-font=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-mkdir -p "$out"
-export OPENIMAGEIO_DEBUG=0
-
-label() {  # label IN OUT TEXT
-  oiiotool "$1" --text:x=6:y=18:size=15:font=$font:color=1,1,1:shadow=1 "$3" -o "$2"
-}
-crop=136x170+156+48  # the astronaut's face (as in make_pictures.sh)
+me=make_refine_pictures.sh
+. "$here/scripts/pictures_common.sh"
 
 "$fr" "$src" --decompose -o "$tmp/fit.exr"
 "$fr" "$src" --decompose:refine=1 -o "$tmp/ref.exr"

@@ -76,20 +76,7 @@ bool same_detection(const DetectOptions& a, const DetectOptions& b)
 // relight error of REFERENCE_FIGURES.md's first table.
 double ps_normals_error(const yale::Subject& s, const AlbedoOptions& options)
 {
-    std::vector<float> albedo(s.count());
-    AlbedoOutputs dst;
-    dst.albedo[0] = albedo.data();
-    AlbedoInputs in;
-    for (int c = 0; c < 3; ++c) in.rgb[c] = s.source_image();
-    in.normal[0] = s.nx.data();
-    in.normal[1] = s.ny.data();
-    in.normal[2] = s.nz.data();
-    in.mask = s.mask.data();
-    in.count = s.count();
-    in.width = s.width;
-    in.height = s.height;
-    estimate_albedo(dst, in, options);
-    return yale::relight_error(s, albedo.data()).sh9;
+    return yale::relight_error(s, yale::albedo_on_ps_normals(s, options).data()).sh9;
 }
 
 }  // namespace

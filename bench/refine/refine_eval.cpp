@@ -372,20 +372,11 @@ void set_option(RefineOptions& o, const std::string& kv)
         throw Error("--set: unknown refine option '" + k + "'");
 }
 
-std::string default_data_dir()
-{
-#ifdef FACERELIGHT_SOURCE_DIR
-    return std::string(FACERELIGHT_SOURCE_DIR) + "/../shared/data/multilight";
-#else
-    return "../shared/data/multilight";
-#endif
-}
-
 }  // namespace
 
 int main(int argc, char** argv)
 {
-    std::string data = default_data_dir(), csv_path;
+    std::string data = yale::default_data_dir(), csv_path;
     std::vector<std::string> portraits;
     int threads = 0, repeats = 3;
     bool sweep = false, verbose = false, bounds = false;

@@ -121,20 +121,11 @@ std::vector<Variant> ablation()
     return v;
 }
 
-std::string default_data_dir()
-{
-#ifdef FACERELIGHT_SOURCE_DIR
-    return std::string(FACERELIGHT_SOURCE_DIR) + "/../shared/data/multilight";
-#else
-    return "../shared/data/multilight";
-#endif
-}
-
 }  // namespace
 
 int main(int argc, char** argv)
 {
-    std::string data = default_data_dir();
+    std::string data = yale::default_data_dir();
     int threads = 0, repeats = 5;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];

@@ -2,6 +2,7 @@
 #include "yale_protocol.h"
 #include "si_rmse.h"
 
+#include <facerelight/albedo.h>
 #include <facerelight/error.h>
 #include <facerelight/image_io.h>
 #include <facerelight/photometric_stereo.h>
@@ -13,6 +14,33 @@
 #include <sstream>
 
 namespace facerelight::yale {
+
+std::string default_data_dir()
+{
+#ifdef FACERELIGHT_SOURCE_DIR
+    return std::string(FACERELIGHT_SOURCE_DIR) + "/../shared/data/multilight";
+#else
+    return "../shared/data/multilight";
+#endif
+}
+
+std::vector<float> albedo_on_ps_normals(const Subject& s, const AlbedoOptions& options)
+{
+    std::vector<float> albedo(s.count());
+    AlbedoOutputs dst;
+    dst.albedo[0] = albedo.data();
+    AlbedoInputs in;
+    for (int c = 0; c < 3; ++c) in.rgb[c] = s.source_image();
+    in.normal[0] = s.nx.data();
+    in.normal[1] = s.ny.data();
+    in.normal[2] = s.nz.data();
+    in.mask = s.mask.data();
+    in.count = s.count();
+    in.width = s.width;
+    in.height = s.height;
+    estimate_albedo(dst, in, options);
+    return albedo;
+}
 
 std::vector<Light> read_lights(const std::string& csv_path)
 {

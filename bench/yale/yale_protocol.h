@@ -9,6 +9,8 @@
 // sqrt(mean((s·a − b)²)), s = Σab / Σaa, over the mask, averaged over the targets.
 #pragma once
 
+#include <facerelight/albedo.h>
+
 #include <Eigen/Core>
 
 #include <string>
@@ -21,6 +23,10 @@ struct Light {
     Eigen::Vector3f direction;  // camera space (lights.csv lx, ly, lz)
     int subset = 0;
 };
+
+/// ../shared/data/multilight beside the source tree (FACERELIGHT_SOURCE_DIR where the program
+/// defines it, else relative to the working folder).
+std::string default_data_dir();
 
 /// Reads lights.csv (throws Error when unreadable or malformed).
 std::vector<Light> read_lights(const std::string& csv_path);
@@ -49,6 +55,10 @@ double si_rmse(const std::vector<double>& a, const std::vector<double>& b);
 struct RelightError {
     double sh9 = 0, exact = 0;
 };
+
+/// The albedo that estimate_albedo (with `options`) gives the source photo on the subject's
+/// photometric-stereo normals (one plane, s.count() pixels; the solver alone, no fit).
+std::vector<float> albedo_on_ps_normals(const Subject& s, const AlbedoOptions& options);
 
 /// Mean error over the targets of albedo × target shading.
 RelightError relight_error(const Subject& s, const float* albedo);

@@ -9,28 +9,6 @@
 
 using namespace facerelight;
 
-namespace {
-
-std::vector<float> albedo_of(const yale::Subject& s, const AlbedoOptions& options)
-{
-    std::vector<float> albedo(s.count());
-    AlbedoOutputs dst;
-    dst.albedo[0] = albedo.data();
-    AlbedoInputs in;
-    for (int c = 0; c < 3; ++c) in.rgb[c] = s.source_image();
-    in.normal[0] = s.nx.data();
-    in.normal[1] = s.ny.data();
-    in.normal[2] = s.nz.data();
-    in.mask = s.mask.data();
-    in.count = s.count();
-    in.width = s.width;
-    in.height = s.height;
-    estimate_albedo(dst, in, options);
-    return albedo;
-}
-
-}  // namespace
-
 TEST(AlbedoYale, YaleB01LandsOnTheReferenceFigures)
 {
     FR_REQUIRE_SHARED(dir, "data/multilight/lights.csv");
@@ -46,14 +24,16 @@ TEST(AlbedoYale, YaleB01LandsOnTheReferenceFigures)
     AlbedoOptions thesis;
     thesis.method = AlbedoMethod::Thesis;
     thesis.iterations = 1;
-    const yale::RelightError a1 = yale::relight_error(s, albedo_of(s, thesis).data());
+    const yale::RelightError a1 =
+        yale::relight_error(s, yale::albedo_on_ps_normals(s, thesis).data());
     EXPECT_NEAR(a1.sh9, 0.0754, 0.0005);
     EXPECT_NEAR(a1.exact, 0.0743, 0.0005);
     // The appendix's loop (iterations = 2) lands within 0.001 of it.
     thesis.iterations = 2;
-    const double a2 = yale::relight_error(s, albedo_of(s, thesis).data()).sh9;
+    const double a2 = yale::relight_error(s, yale::albedo_on_ps_normals(s, thesis).data()).sh9;
     EXPECT_NEAR(a2, 0.0754, 0.001);
     // The default is measurably better (bench/yale: 0.070).
-    const double d = yale::relight_error(s, albedo_of(s, AlbedoOptions{}).data()).sh9;
+    const double d =
+        yale::relight_error(s, yale::albedo_on_ps_normals(s, AlbedoOptions{}).data()).sh9;
     EXPECT_LT(d, a2 - 0.003);
 }
