@@ -191,6 +191,32 @@ TEST(RefineGeometry, AKnownAlbedoExplainsItsFeaturesAndLeavesTheNose)
         ASSERT_TRUE(std::isfinite(r.n[0][i] + r.n[1][i] + r.n[2][i] + r.h[i]));
 }
 
+TEST(RefineGeometry, AnAlbedoKnownNowhereLeavesTheFit)
+{
+    // Albedo planes of zeros and NaN: no pixel carries data, so nothing moves and nothing is NaN.
+    const int size = 96;
+    const HeightScene s =
+        make_height_scene([&](double x, double y) { return 0.4 * nose(x, y, size); },
+                          constant_albedo, test::test_light(), size);
+    std::vector<float> zero(s.count(), 0.0f), nan(s.count(), std::nanf(""));
+    Refined r;
+    for (int c = 0; c < 3; ++c) r.n[c] = s.ref_n[c];
+    r.h = s.ref_h;
+    RefineOutputs dst;
+    for (int c = 0; c < 3; ++c) dst.normal[c] = r.n[c].data();
+    dst.position_z = r.h.data();
+    RefineInputs in = s.inputs();
+    in.albedo[0] = zero.data();
+    in.albedo[1] = nan.data();
+    in.albedo[2] = zero.data();
+    r.result = refine_geometry(dst, in);
+    EXPECT_EQ(r.result.max_change_px, 0.0f);
+    for (std::size_t i = 0; i < s.count(); ++i) {  // exactly the fit, pixel for pixel
+        ASSERT_EQ(r.h[i], s.ref_h[i]);
+        for (int c = 0; c < 3; ++c) ASSERT_EQ(r.n[c][i], s.ref_n[c][i]);
+    }
+}
+
 TEST(RefineGeometry, StaysWithinTheBound)
 {
     const int size = 160;
