@@ -18,4 +18,6 @@ done
 # With ../shared beside the tree (always in CI), data tests must run, not skip.
 if [ -d "$here/../shared" ]; then export FACERELIGHT_REQUIRE_SHARED=1; fi
 export OPENIMAGEIO_DEBUG=0
-ctest --test-dir "$build" --output-on-failure --timeout 1500
+# Suites run side by side (FACERELIGHT_JOBS, default the core count); the farm test, which owns the
+# local Slurm, runs alone (RUN_SERIAL).
+ctest --test-dir "$build" --output-on-failure --timeout 1500 -j "${FACERELIGHT_JOBS:-$(nproc)}"
