@@ -581,7 +581,9 @@ Image read_image(const std::string& path, const ReadOptions& options, ImageFileI
                     std::max<std::int64_t>(
                         1, (kBandRows + std::int64_t(spec.tile_height) - 1) / spec.tile_height) *
                         spec.tile_height))
-              : kBandRows;
+              : std::min(kBandRows, spec.height);
+    // The band never has more rows than the image: a 986881 × 1 file of 19 channels must not
+    // ask for 64 rows (4.8 GB) of it (found by fuzz_aov_exr).
     std::vector<float> band(std::size_t(band_rows) * spec.width * nch);
     for (int y0 = 0; y0 < spec.height; y0 += band_rows) {
         const int y1 = std::min(spec.height, y0 + band_rows);

@@ -2,7 +2,9 @@
 // folder of files, each file is one input to LLVMFuzzerTestOneInput. Built with the normal
 // compiler into the ctest suite, so every input a fuzzer once crashed on (tests/fuzz/regressions)
 // is run again by every build, and under ASan + UBSan by scripts/sanitize.sh. A regression shows
-// as a sanitizer report, an uncaught exception (std::terminate) or a ctest timeout.
+// as a sanitizer report, an uncaught exception (std::terminate), a ctest timeout, or a peak
+// resident size above libFuzzer's default limit (-rss_limit_mb=2048), checked after each input,
+// so that an input that once made a reader ask for gigabytes fails here too.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -13,9 +15,24 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 namespace fs = std::filesystem;
+
+namespace {
+
+constexpr long kRssLimitMb = 2048;  // libFuzzer's default -rss_limit_mb
+
+long peak_rss_mb()
+{
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_maxrss / 1024;  // Linux: KiB
+}
+
+}  // namespace
 
 int main(int argc, char** argv)
 {
@@ -44,6 +61,11 @@ int main(int argc, char** argv)
         std::printf("replay: %s (%zu bytes)\n", file.string().c_str(), bytes.size());
         std::fflush(stdout);
         LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+        if (const long mb = peak_rss_mb(); mb > kRssLimitMb) {
+            std::fprintf(stderr, "replay: %s: peak resident size %ld MB > %ld MB\n",
+                         file.string().c_str(), mb, kRssLimitMb);
+            return 1;
+        }
     }
     std::printf("replay: %zu inputs, no crash\n", files.size());
     return 0;
