@@ -165,6 +165,7 @@ Metrics evaluate(const yale::Subject& s, const Image& aov)
 struct OracleBounds {
     double rotation = 0;  // the best single rotation of all fitted normals (Kabsch), applied
     double rotation_deg = 0;
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // its axis (camera space)
     double slant = 0;  // the PS slant (angle to the view axis) with the fitted azimuth
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // that rotation
 };
@@ -187,7 +188,9 @@ OracleBounds oracle_bounds(const yale::Subject& s, const Image& aov)
     Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
     d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
     const Eigen::Matrix3d R = svd.matrixU() * d * svd.matrixV().transpose();
-    b.rotation_deg = Eigen::AngleAxisd(R).angle() * 180.0 / M_PI;
+    const Eigen::AngleAxisd aa(R);
+    b.rotation_deg = aa.angle() * 180.0 / M_PI;
+    b.axis = aa.axis();
     b.R = R;
     for (std::size_t k = 0; k < in_s.size(); ++k) {
         const Eigen::Vector3d a(f.normal[0][in_aov[k]], f.normal[1][in_aov[k]],
@@ -483,7 +486,8 @@ int main(int argc, char** argv)
                 "(mean normal error vs PS, °)\n\n"
                 "| subject | fit | refine | refine, true light | refine, true albedo | refine, "
                 "true light + albedo | same 4 with loose options | oracle: best global rotation "
-                "of the fit (angle) | oracle rotation, then refine with true light + albedo | "
+                "of the fit (angle about the axis x, y, z) | oracle rotation, then refine with "
+                "true light + albedo | "
                 "oracle: PS slant, fitted azimuth |\n"
                 "|---|---|---|---|---|---|---|---|---|---|\n");
             double sum[12] = {};
@@ -505,9 +509,10 @@ int main(int argc, char** argv)
                         .normal_mean;
                 std::printf(
                     "| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f / %.2f / %.2f / %.2f "
-                    "| %.2f (%.1f°) | %.2f | %.2f |\n",
+                    "| %.2f (%.1f° about %+.2f, %+.2f, %+.2f) | %.2f | %.2f |\n",
                     subjects[k].name.c_str(), e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8],
-                    ob.rotation, ob.rotation_deg, posed, ob.slant);
+                    ob.rotation, ob.rotation_deg, ob.axis.x(), ob.axis.y(), ob.axis.z(), posed,
+                    ob.slant);
                 for (int i = 0; i < 9; ++i) sum[i] += e[i] / double(subjects.size());
                 sum[9] += ob.rotation / double(subjects.size());
                 sum[10] += ob.slant / double(subjects.size());

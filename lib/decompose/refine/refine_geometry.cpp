@@ -292,36 +292,33 @@ RefineResult refine_geometry(const RefineOutputs& dst, const RefineInputs& src,
             // 1. Lighting and confidence of the current normals.
             t = Clock::now();
             system.cell_normals(normal);
-            AlbedoInputs in;
-            for (int c = 0; c < 3; ++c) {
-                in.rgb[c] = grid.rgb[c].data();
-                in.normal[c] = normal[std::size_t(c)].data();
-            }
-            in.mask = face_mask.data();
-            in.count = grid.cells();
-            in.width = grid.width;
-            in.height = grid.height;
             // With a known albedo the lighting's confidence would judge the image against the
             // lighting's own albedo estimate: the robust weight against the known albedo takes
-            // its place (saturated and near-black pixels stay out through grid.valid).
-            AlbedoResult lit;
+            // its place (saturated and near-black pixels stay out through grid.valid), and the
+            // lighting is the least-squares one of that albedo.
             if (known_albedo) {
-                for (std::size_t i = 0; i < grid.cells(); ++i) confidence[i] = face_mask[i];
+                confidence = face_mask;
+                if (!options.known_light) {
+                    std::vector<float> lw(grid.cells());
+                    for (std::size_t i = 0; i < grid.cells(); ++i)
+                        lw[i] = face_mask[i] * grid.known_albedo[i] * robust[i];
+                    model.light = known_albedo_light(grid, normal, lw);
+                }
             } else {
+                AlbedoInputs in;
+                for (int c = 0; c < 3; ++c) {
+                    in.rgb[c] = grid.rgb[c].data();
+                    in.normal[c] = normal[std::size_t(c)].data();
+                }
+                in.mask = face_mask.data();
+                in.count = grid.cells();
+                in.width = grid.width;
+                in.height = grid.height;
                 AlbedoOutputs out;
                 out.confidence = confidence.data();
-                lit = estimate_albedo(out, in, lighting);
+                model.light = estimate_albedo(out, in, lighting).light;
             }
-            if (options.known_light) {
-                model.light = *options.known_light;
-            } else if (known_albedo) {
-                std::vector<float> lw(grid.cells());
-                for (std::size_t i = 0; i < grid.cells(); ++i)
-                    lw[i] = face_mask[i] * grid.known_albedo[i] * robust[i];
-                model.light = known_albedo_light(grid, normal, lw);
-            } else {
-                model.light = lit.light;
-            }
+            if (options.known_light) model.light = *options.known_light;
             result.timings.lighting_ms += ms_since(t);
 
             // 2. Albedo (smooth, or the known one), robust and albedo-edge weights. A known

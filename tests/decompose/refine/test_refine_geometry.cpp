@@ -24,7 +24,9 @@ struct Refined {
     RefineResult result;
 };
 
-Refined run(const HeightScene& s, const RefineOptions& o = {})
+/// Refines the scene's fitted shape; `albedo` (three planes, optional) is a known albedo.
+Refined run(const HeightScene& s, const RefineOptions& o = {},
+            const std::vector<float>* albedo = nullptr)
 {
     Refined r;
     for (int c = 0; c < 3; ++c) r.n[c] = s.ref_n[c];
@@ -34,7 +36,10 @@ Refined run(const HeightScene& s, const RefineOptions& o = {})
     for (int c = 0; c < 3; ++c) dst.normal[c] = r.n[c].data();
     dst.position_z = r.h.data();
     dst.depth = r.z.data();
-    r.result = refine_geometry(dst, s.inputs(), o);
+    RefineInputs in = s.inputs();
+    if (albedo)
+        for (int c = 0; c < 3; ++c) in.albedo[c] = albedo[c].data();
+    r.result = refine_geometry(dst, in, o);
     return r;
 }
 
@@ -151,15 +156,7 @@ TEST(RefineGeometry, AKnownAlbedoExplainsItsFeaturesAndLeavesTheNose)
     RefineOptions o;
     o.solve_size = 0;
     const Refined unknown = run(s, o);
-    Refined r;
-    for (int c = 0; c < 3; ++c) r.n[c] = s.ref_n[c];
-    r.h = s.ref_h;
-    RefineOutputs dst;
-    for (int c = 0; c < 3; ++c) dst.normal[c] = r.n[c].data();
-    dst.position_z = r.h.data();
-    RefineInputs in = s.inputs();
-    for (int c = 0; c < 3; ++c) in.albedo[c] = known[c].data();
-    r.result = refine_geometry(dst, in, o);
+    const Refined r = run(s, o, known);
     const double before = test::mean_angle(s.ref_n, s.true_n, s.mask);
     const double without = test::mean_angle(unknown.n, s.true_n, s.mask);
     const double with = test::mean_angle(r.n, s.true_n, s.mask);
@@ -198,18 +195,9 @@ TEST(RefineGeometry, AnAlbedoKnownNowhereLeavesTheFit)
     const HeightScene s =
         make_height_scene([&](double x, double y) { return 0.4 * nose(x, y, size); },
                           constant_albedo, test::test_light(), size);
-    std::vector<float> zero(s.count(), 0.0f), nan(s.count(), std::nanf(""));
-    Refined r;
-    for (int c = 0; c < 3; ++c) r.n[c] = s.ref_n[c];
-    r.h = s.ref_h;
-    RefineOutputs dst;
-    for (int c = 0; c < 3; ++c) dst.normal[c] = r.n[c].data();
-    dst.position_z = r.h.data();
-    RefineInputs in = s.inputs();
-    in.albedo[0] = zero.data();
-    in.albedo[1] = nan.data();
-    in.albedo[2] = zero.data();
-    r.result = refine_geometry(dst, in);
+    const std::vector<float> zero(s.count(), 0.0f), nan(s.count(), std::nanf(""));
+    const std::vector<float> albedo[3] = {zero, nan, zero};
+    const Refined r = run(s, {}, albedo);
     EXPECT_EQ(r.result.max_change_px, 0.0f);
     for (std::size_t i = 0; i < s.count(); ++i) {  // exactly the fit, pixel for pixel
         ASSERT_EQ(r.h[i], s.ref_h[i]);
