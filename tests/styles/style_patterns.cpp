@@ -456,9 +456,13 @@ long black_pixels(const Image& relit, const Image& source)
     const Channel* c[3] = {relit.find("R"), relit.find("G"), relit.find("B")};
     const Channel* o[3] = {source.find("R"), source.find("G"), source.find("B")};
     const Channel* a[3] = {relit.find("albedo.R"), relit.find("albedo.G"), relit.find("albedo.B")};
+    const Channel* s[3] = {source.find("shading.R"), source.find("shading.G"),
+                           source.find("shading.B")};
     const Channel* m = relit.find("mask.A");
+    const Channel* matte = relit.find("matte.A");  // absent in version 1: the face only
     for (int k = 0; k < 3; ++k)
-        if (!c[k] || !o[k] || !a[k] || !m) throw std::invalid_argument("not a relit AOV image");
+        if (!c[k] || !o[k] || !a[k] || !s[k] || !m)
+            throw std::invalid_argument("not a relit AOV image");
     if (source.pixel_count() != relit.pixel_count())
         throw std::invalid_argument("the source does not match the relit image");
     constexpr float kFirstCode = 1.0f / 255.0f / 12.92f;
@@ -468,8 +472,17 @@ long black_pixels(const Image& relit, const Image& source)
     };
     long n = 0;
     for (std::size_t i = 0; i < relit.pixel_count(); ++i) {
-        if (!(m->data()[i] >= 0.5f) || !black(c, i) || black(o, i)) continue;
-        const float albedo = std::max({a[0]->data()[i], a[1]->data()[i], a[2]->data()[i]});
+        const bool face = m->data()[i] >= 0.5f;
+        const bool person = face || (matte && matte->data()[i] >= 0.5f);
+        if (!person || !black(c, i) || black(o, i)) continue;
+        float albedo = 0.0f;
+        for (int k = 0; k < 3; ++k) {
+            float ak = a[k]->data()[i];
+            // Beyond the face, the pixel's own reflectance I / s_old: at the outline the file's
+            // albedo is the nearby person's colour (for the relight's mixing), not this pixel's.
+            if (!face) ak = std::min(ak, o[k]->data()[i] / std::max(s[k]->data()[i], 1e-3f));
+            albedo = std::max(albedo, ak);
+        }
         if (albedo >= kBlackAlbedo) ++n;
     }
     return n;

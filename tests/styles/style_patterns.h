@@ -48,12 +48,15 @@ PatternResult check_pattern(const std::string& style, const PatternInput& in);
 /// The scene with no light casting shadows (the `unshadowed` reference of a check).
 Scene without_cast_shadows(const Scene& scene);
 
-/// Pixels inside the face (mask.A ≥ 0.5) that the relight turned pure black: R, G and B of
+/// Pixels on the person (the face's mask.A ≥ 0.5 or, on a version-2 file, the person's matte.A
+/// ≥ 0.5) that the relight turned pure black: R, G and B of
 /// `relit` all below the first 8-bit sRGB code (linear 1/255/12.92 ≈ 3.0e-4, black on a
 /// display) where the photo (`source`, the AOV it was relit from) was not, and where the albedo is
 /// not itself black (max channel ≥ kBlackAlbedo: darker than any skin — a black spectacle frame,
-/// a pupil, a pixel the decomposition could not see). No light can lift a black albedo; every
-/// other black pixel is the light's.
+/// a pupil, a pixel the decomposition could not see; beyond the face the pixel's own I / s_old,
+/// the decomposition's rule, where that is lower than the file's albedo — at the outline the file
+/// carries the nearby person's colour). No light can lift a black albedo; every other black
+/// pixel is the light's.
 inline constexpr float kBlackAlbedo = 0.01f;
 long black_pixels(const Image& relit, const Image& source);
 

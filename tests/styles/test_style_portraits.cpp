@@ -1,8 +1,8 @@
 // The shipped styles on the shared portraits (../shared/data/faces), decomposed here as the host
-// does (the whole portrait, AOV version 2): no style leaves a pure-black pixel inside the face
-// of any of them, nor the person beyond it unlit; on the portraits whose fit is near frontal each
-// pattern check passes for its own style, by landmark regions; rim lights the person's outline
-// beyond the face.
+// does (the whole portrait, AOV version 2): no style leaves a pure-black pixel on the person
+// (the face and the rest of matte.A) in any of them, nor the person beyond the face unlit; on the
+// portraits whose fit is near frontal each pattern check passes for its own style, by landmark
+// regions; rim lights the person's outline beyond the face.
 #include "style_patterns.h"
 #include "test_data.h"
 
@@ -84,7 +84,7 @@ Image relit_with(const Portrait& p, const Scene& scene, RelightResult* result = 
     return out;
 }
 
-TEST(StylePortraits, NoStyleLeavesAPureBlackPixelInsideAnyFace)
+TEST(StylePortraits, NoStyleLeavesAPureBlackPixelOnAnyPerson)
 {
     FR_REQUIRE_SHARED(dir, "data/faces");
     ASSERT_GE(portraits().size(), 15u);
@@ -96,9 +96,10 @@ TEST(StylePortraits, NoStyleLeavesAPureBlackPixelInsideAnyFace)
 }
 
 // Beyond the face (the rest of the person's matte.A) the relight is the ratio I·s_new/s_old: a
-// photo pixel within a few codes of black (a dark suit, hair in shadow) may go black under a
-// style's dim side, which is the light's ratio; what must not happen is the light itself going
-// black there (a cancelled ambient, a side no light reaches).
+// photo pixel within a few codes of black (a dark suit, hair in shadow: a reflectance below
+// kBlackAlbedo, which the test above leaves out) may go black under a style's dim side, which is
+// the light's ratio; what must not happen is the light itself going black there (a cancelled
+// ambient, a side no light reaches).
 TEST(StylePortraits, NoStyleLeavesThePersonUnlit)
 {
     FR_REQUIRE_SHARED(dir, "data/faces");
