@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 
 namespace fs = std::filesystem;
@@ -137,7 +138,7 @@ private:
 // a command that pushes nothing, as --savestyle or --styles, is done by then).
 bool made_and_dropped(const std::vector<Step>& steps,
                       const std::vector<std::shared_ptr<Image>>& stack,
-                      const std::vector<std::shared_ptr<Image>>& read)
+                      const std::vector<std::weak_ptr<Image>>& read)
 {
     const Step* last = nullptr;
     for (const auto& s : steps) {
@@ -148,7 +149,8 @@ bool made_and_dropped(const std::vector<Step>& steps,
             if (key.size() > 4 && key.compare(key.size() - 4, 4, "-out") == 0) return false;
     }
     if (!last || !last->command->spec.output || stack.empty()) return false;
-    return std::find(read.begin(), read.end(), stack.back()) == read.end();
+    return std::none_of(read.begin(), read.end(),
+                        [&](const std::weak_ptr<Image>& r) { return r.lock() == stack.back(); });
 }
 
 void warn_nothing_written(const Session& session, const std::vector<Step>& steps)
@@ -166,7 +168,10 @@ bool run_steps(Session& session, const std::vector<Step>& steps, const GlobalOpt
                const FrameInfo& frame)
 {
     if (!frame.context) refuse_outputs_over_inputs(steps, session, globals);
-    std::vector<std::shared_ptr<Image>> stack, read;
+    // `read` does not own the images it lists: a command that is the last to hold its input
+    // may then reuse its planes (--relight relights in place).
+    std::vector<std::shared_ptr<Image>> stack;
+    std::vector<std::weak_ptr<Image>> read;
     std::vector<std::string> reads;
     for (const auto& s : steps)
         if (s.kind == Step::Kind::Read) reads.push_back(s.args[0]);

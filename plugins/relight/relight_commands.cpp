@@ -171,7 +171,10 @@ void relight_top(CommandContext& ctx, const Scene& scene_in, bool style_matrix,
     const std::string command = "--" + ctx.options().command();
     const std::vector<int> faces =
         faces_to_relight(ctx.options(), *src, layer_needs(scene, command));
-    auto out = std::make_shared<Image>(*src);
+    // Relit in place when nothing else holds the popped image (relight.h): its planes move into
+    // the result instead of being copied (24 bytes a pixel less at the peak).
+    auto out = src.use_count() == 1 ? std::make_shared<Image>(std::move(*src))
+                                    : std::make_shared<Image>(*src);
     AovCheckOptions check;
     check.command = command;
     const AovCheckReport report = validate_aov(*out, faces, check);

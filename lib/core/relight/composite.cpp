@@ -106,10 +106,16 @@ void composite(float* const rgb_out[3], float* const shading_out[3], const Compo
             for (int i = 0; i < f.width; ++i) {
                 const std::size_t k = std::size_t(j) * std::size_t(f.width) + std::size_t(i);
                 const std::size_t g = f.global(i, int(j));
+                // The new shading is stored last: shading_out may be the source's own planes (a
+                // relight in place, relight.h), which the pixel's relight below still reads.
+                float shading_new[3];
                 for (int c = 0; c < 3; ++c)
-                    shading_out[c][g] = (1.0f - t) * src.shading[c][g] + t * L.shading[c][k];
+                    shading_new[c] = (1.0f - t) * src.shading[c][g] + t * L.shading[c][k];
                 const float w = t * weight[k];
-                if (!(w > 0.0f)) continue;
+                if (!(w > 0.0f)) {
+                    for (int c = 0; c < 3; ++c) shading_out[c][g] = shading_new[c];
+                    continue;
+                }
                 const float a = f.alpha ? f.alpha[g] : 1.0f;
                 const float h = hair ? std::clamp(hair[g], 0.0f, 1.0f) : 0.0f;
                 const float ratio_weight = ratio ? 1.0f : h;
@@ -173,6 +179,7 @@ void composite(float* const rgb_out[3], float* const shading_out[3], const Compo
                     const float in_c = src.rgb[c][g];
                     rgb_out[c][g] = (1.0f - w) * in_c + w * relit;
                 }
+                for (int c = 0; c < 3; ++c) shading_out[c][g] = shading_new[c];
             }
     });
 }

@@ -23,7 +23,9 @@ struct CompositeInputs {
 };
 
 /// Writes the box of `rgb_out` (R, G, B of the image) and `shading_out` (the face's shading
-/// layer); pixels of rgb_out where strength × weight is 0 are not written.
+/// layer); pixels of rgb_out where strength × weight is 0 are not written. Both may be the
+/// frame's own source planes (frame->layers.rgb, .shading): each pixel is read before it is
+/// written.
 FACERELIGHT_API void composite(float* const rgb_out[3], float* const shading_out[3],
                                const CompositeInputs& in);
 

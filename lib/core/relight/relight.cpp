@@ -177,7 +177,12 @@ RelightResult relight(Image& dst, const Image& src, const Scene& scene_in,
         return it == visibility.end() ? nullptr : it->second.data();
     };
 
-    Image out = src;
+    // In place when dst is src: the planes the composite writes (R, G, B, the face's shading)
+    // are then not copied, unless another Image shares them (copy-on-write, image.h). Every
+    // check that can fail has run by then: the composite is the last pass.
+    Image copy;
+    if (&dst != &src) copy = src;
+    Image& out = &dst == &src ? dst : copy;
     for (RelightPass& pass : result.plan.passes) {
         Stopwatch clock;
         switch (pass.kind) {
@@ -262,7 +267,7 @@ RelightResult relight(Image& dst, const Image& src, const Scene& scene_in,
     aov::set_sh(out, face, mixed);
     out.metadata().set_string(aov::attribute(face, "relitWith"),
                               scene_in.name.empty() ? std::string("scene") : scene_in.name);
-    dst = std::move(out);
+    if (&dst != &src) dst = std::move(copy);
     return result;
 }
 

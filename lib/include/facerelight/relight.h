@@ -204,7 +204,9 @@ struct RelightResult {
 };
 
 /// Relights face `options.face` of the AOV image `src` with `scene` into `dst` (which may be
-/// `src`). Throws Error (missing layer, bad option, face out of range).
+/// `src`: then in place, and the planes it writes — R, G, B and the face's shading — are not
+/// copied unless another Image shares them; 24 bytes a pixel less at the peak). Throws Error
+/// (missing layer, bad option, face out of range) before anything is written.
 FACERELIGHT_API RelightResult relight(Image& dst, const Image& src, const Scene& scene,
                                       const RelightOptions& options = {});
 

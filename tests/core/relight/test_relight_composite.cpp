@@ -255,6 +255,56 @@ TEST(RelightComposite, BitIdenticalForOneAndTwoThreads)
     EXPECT_EQ(r1.light, r2.light);
 }
 
+// relight(img, img, ...) relights in place: the same pixels as into another image, and the
+// planes it writes (R, G, B, the shading) are written where they are — not copied — when nothing
+// else shares them; when something does, that holder keeps its pixels (copy-on-write). On a
+// version-1 face and on a whole portrait (matte.A beyond the face: the composite reads the old
+// shading there after the face's own), with shadows, speculars and the ratio mode.
+TEST(RelightComposite, InPlaceEqualsACopyAndWritesThePlanesWhereTheyAre)
+{
+    Image portrait = face(120);
+    portrait.metadata().set_int("facerelight:aovVersion", aov::kVersionPortrait);
+    {
+        const float* mask = test::plane(portrait, "mask.A");
+        float* matte = portrait.add_channel("matte.A", PixelType::Half);
+        for (std::size_t g = 0; g < portrait.pixel_count(); ++g)
+            matte[g] = mask[g] > 0.0f ? 1.0f : 0.0f;
+        // Shrink the face inside its matte: the rest is the person beyond the face.
+        float* m = portrait.find("mask.A")->mutable_data();
+        for (int y = 0; y < portrait.height(); ++y)
+            for (int x = 0; x < portrait.width(); ++x)
+                if (std::hypot(x - 60.0f, y - 60.0f) > 30.0f)
+                    m[std::size_t(y) * std::size_t(portrait.width()) + std::size_t(x)] = 0.0f;
+    }
+    Light key = directional(35, 30);
+    key.shadows = ShadowEffect{3.0f};
+    key.specular = SpecularEffect{0.3f, 0.35f};
+    Scene ratio = test::scene_of({key, directional(-130, 10, 0.5f), test::ambient(0.3f)});
+    ratio.mode = RelightMode::Ratio;
+    const Image v1 = face(120);
+    for (const Image* src : {&v1, static_cast<const Image*>(&portrait)})
+        for (const Scene& scene :
+             {find_style("rembrandt").scene, find_style("split").scene, ratio}) {
+            Image copy;
+            relight(copy, *src, scene, RelightOptions{});
+            Image in_place = *src;  // shares every plane with *src
+            // R and the shading its own (written where they are: the composite reads the old
+            // shading of a pixel after the face's part of it), G still shared.
+            for (const char* name : {"R", "shading.R", "shading.G", "shading.B"})
+                in_place.find(name)->mutable_data();
+            const float* r_before = in_place.find("R")->data();
+            const float* shading_before = in_place.find("shading.R")->data();
+            const float* g_shared = in_place.find("G")->data();
+            relight(in_place, in_place, scene, RelightOptions{});
+            std::string where;
+            EXPECT_TRUE(test::same_pixels(copy, in_place, &where)) << scene.name << " " << where;
+            EXPECT_EQ(in_place.find("R")->data(), r_before);  // not copied
+            EXPECT_EQ(in_place.find("shading.R")->data(), shading_before);
+            EXPECT_NE(in_place.find("G")->data(), g_shared);  // shared with *src: copied
+            EXPECT_EQ(src->find("G")->data(), g_shared);      // and *src keeps its pixels
+        }
+}
+
 // The matte filters equal straightforward implementations, whatever the thread count (they run
 // OpenCV on strips of a shared region of interest).
 TEST(RelightComposite, MatteFiltersMatchNaiveOnesAcrossStrips)
