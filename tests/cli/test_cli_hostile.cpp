@@ -133,7 +133,7 @@ TEST(CliHostile, PngHeaderClaimingTenGigapixelsIsRefusedBeforeAllocating)
     // The limit is documented and configurable.
     const auto help = run_host({"--help"});
     EXPECT_NE(help.out.find("--max-pixels N"), std::string::npos);
-    EXPECT_NE(help.out.find("268435456"), std::string::npos);
+    EXPECT_NE(help.out.find("134217728"), std::string::npos);
     const std::string png = make_png(dir, "small.png");  // 64 × 64 = 4096 pixels
     expect_clean_failure({"--max-pixels", "4095", png, "-o", dir + "/out.exr"}, dir, {png},
                          "above the limit of 4095 pixels");

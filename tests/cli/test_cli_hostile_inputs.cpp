@@ -62,11 +62,12 @@ TEST(CliHostileInputs, ChannelBombsAreRefusedFromTheHeader)
     EXPECT_LT(r.max_rss_kb, kSmallRunKb);
     r = expect_clean_failure({bomb, "--info"}, dir, {bomb}, "truncated EXR");
     EXPECT_LT(r.max_rss_kb, kSmallRunKb);
-    // 64 half channels of 16384 x 16384 (a valid such file is 32 MB of ZIP): 2^34 samples.
+    // 64 half channels of 16384 x 8192 (a valid such file is 16 MB of ZIP): 2^33 samples, the
+    // pixels at the limit of 2^27.
     const std::string wide = dir + "/wide.exr";
-    write_file(wide, exr_header(16384, 16384, 64));
+    write_file(wide, exr_header(16384, 8192, 64));
     r = expect_clean_failure({wide, "-o", out}, dir, {wide},
-                             "16384x16384 pixels of 64 channels is above the limit of "
+                             "16384x8192 pixels of 64 channels is above the limit of "
                              "2147483648 samples");
     EXPECT_LT(r.max_rss_kb, kSmallRunKb);
     // Every image a command reads, any format; --max-samples sets the limit.

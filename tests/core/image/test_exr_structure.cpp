@@ -255,10 +255,10 @@ TEST(ExrChunks, HeaderOnlyChannelBombsCostNothing)
     EXPECT_NE(e.find("truncated EXR: the file ends inside its table of chunk offsets"),
               std::string::npos)
         << e;
-    // 64 channels of 16384 x 16384 (a valid file of them compresses to 32 MB): 2^34 samples, above
-    // the default limit of 2^31, refused from the header.
-    e = error_of(write_bytes("wide.exr", test::exr_header(16384, 16384, 64)));
-    EXPECT_NE(e.find("16384x16384 pixels of 64 channels is above the limit of 2147483648 samples"),
+    // 64 channels of 16384 x 8192 (a valid file of them compresses to 16 MB): 2^33 samples, above
+    // the default limit of 2^31, refused from the header (the pixels are at their limit, 2^27).
+    e = error_of(write_bytes("wide.exr", test::exr_header(16384, 8192, 64)));
+    EXPECT_NE(e.find("16384x8192 pixels of 64 channels is above the limit of 2147483648 samples"),
               std::string::npos)
         << e;
     // The limit applies to any format, after the header is read; a smaller one is an option.
