@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -220,6 +221,58 @@ TEST(CliHostileOutputs, TheLongestLegalNamesAreWritten)
     EXPECT_TRUE(fs::is_regular_file(dir + "/" + c));
     EXPECT_EQ(list_dir(dir), (std::vector<std::string>{a, b, c, "face.exr"}));
     expect_clean_failure({aov, "-o", dir + "/" + std::string(252, 'd') + ".exr"}, dir, {aov});
+}
+
+// kill -9 (or a crash) in the fall-back without O_TMPFILE leaves a named temporary; the next
+// successful write of the same output there (forced with FACERELIGHT_NO_TMPFILE=1) removes such
+// leftovers of its own — and nothing else: not a fresh one (a write in progress), not another
+// output's, not a link (nor what it points to), not a name of another shape. Where O_TMPFILE
+// works nothing is left to sweep and the folder is not read.
+TEST(CliHostileOutputs, AWriteRemovesTheStaleTemporariesOfItsOwnOutput)
+{
+    const std::string dir = scratch_dir();
+    const std::string aov = make_aov(dir, "face.exr");
+    const std::string target = dir + "/target.exr";
+    write_file(target, "not mine");
+    auto plant = [&](const std::string& name, bool old, bool link = false) {
+        const std::string p = dir + "/" + name;
+        if (link)
+            fs::create_symlink(target, p);
+        else
+            write_file(p, "half a file");
+        if (old) {
+            const timespec times[2] = {{std::time(nullptr) - 7200, 0},
+                                       {std::time(nullptr) - 7200, 0}};
+            ASSERT_EQ(::utimensat(AT_FDCWD, p.c_str(), times, AT_SYMLINK_NOFOLLOW), 0) << p;
+        }
+    };
+    plant(".out.tmp-abcdefgh2345.exr", true);        // stale: removed
+    plant(".out.tmp-zzzzzzzzzzzz.exr", true);        // stale: removed
+    plant(".out.tmp-bbbbbbbbbbbb.exr", false);       // fresh: a write in progress
+    plant(".other.tmp-cccccccccccc.exr", true);      // another output's
+    plant(".out.tmp-dddddddddddd.exr", true, true);  // a link
+    plant(".out.tmp-ABCDEFGH2345.exr", true);        // not a token this writer makes
+    plant(".out.tmp-abcdefgh2345.exr.keep", true);   // another shape
+    const std::map<std::string, std::string> named = {{"FACERELIGHT_NO_TMPFILE", "1"}};
+    if (supports_o_tmpfile(dir)) {
+        const auto unnamed = run_host({aov, "-o", dir + "/out.exr"});
+        ASSERT_EQ(unnamed.status, 0) << unnamed.err;
+        EXPECT_EQ(unnamed.err.find("stale"), std::string::npos) << unnamed.err;
+        EXPECT_EQ(list_dir(dir).size(), 10u);  // the 7 planted, target, face, out
+    }
+    const auto r = run_host({aov, "-o", dir + "/out.exr"}, named);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("removed 2 stale temporaries of it"), std::string::npos) << r.err;
+    EXPECT_EQ(list_dir(dir),
+              (std::vector<std::string>{".other.tmp-cccccccccccc.exr", ".out.tmp-ABCDEFGH2345.exr",
+                                        ".out.tmp-abcdefgh2345.exr.keep",
+                                        ".out.tmp-bbbbbbbbbbbb.exr", ".out.tmp-dddddddddddd.exr",
+                                        "face.exr", "out.exr", "target.exr"}));
+    EXPECT_EQ(file_bytes(target), "not mine");
+    // The next write finds nothing stale and says nothing.
+    const auto again = run_host({aov, "-o", dir + "/out.exr"}, named);
+    ASSERT_EQ(again.status, 0) << again.err;
+    EXPECT_EQ(again.err.find("stale"), std::string::npos) << again.err;
 }
 
 TEST(CliHostileOutputs, SignalsDuringAWriteLeaveNoTemporaryFile)

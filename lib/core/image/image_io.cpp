@@ -598,6 +598,10 @@ WriteReport write_image(const std::string& path, const Image& image, const Write
     }
     out.reset();
     file.commit();
+    if (file.swept())
+        report.warnings.push_back(path + ": removed " + std::to_string(file.swept()) +
+                                  (file.swept() == 1 ? " stale temporary" : " stale temporaries") +
+                                  " of it that an interrupted run left (untouched for an hour)");
     std::string clamped_in, nan_in;
     for (int c = 0; c < nch; ++c) {
         const SampleCounts& k = counts[std::size_t(c)];

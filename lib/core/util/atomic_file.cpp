@@ -12,6 +12,7 @@
 #include <facerelight/error.h>
 #include <facerelight/files.h>
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/random.h>
@@ -28,6 +29,7 @@
 #include <ctime>
 #include <filesystem>
 #include <random>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -137,6 +139,55 @@ std::string temp_name_for(const std::string& dest_name)
     return "." + stem + tag + ext;
 }
 
+// True for a name temp_name_for(dest_name) can give: "." + the same (shortened) stem + ".tmp-"
+// + 12 characters of [a-z2-7] + the same extension.
+bool is_temp_name_of(const std::string& name, const std::string& dest_name)
+{
+    constexpr std::size_t kToken = 12;
+    const std::string model = temp_name_for(dest_name);  // same shape, another token
+    if (name.size() != model.size()) return false;
+    const std::size_t token = model.find(".tmp-", 1) + 5;
+    if (name.compare(0, token, model, 0, token) != 0) return false;
+    if (name.compare(token + kToken, std::string::npos, model, token + kToken) != 0) return false;
+    for (std::size_t i = token; i < token + kToken; ++i)
+        if (!((name[i] >= 'a' && name[i] <= 'z') || (name[i] >= '2' && name[i] <= '7')))
+            return false;
+    return true;
+}
+
+// Removes the named temporaries of `dest_name` in the folder that an interrupted run left
+// (kill -9, a crash, power loss: only the fall-back without O_TMPFILE leaves any): regular files
+// of this user with one link, of exactly the shape temp_name_for() gives, untouched for
+// kStaleSeconds — a live writer writes to its temporary all along and renames it within seconds.
+// Never follows a link (fstatat AT_SYMLINK_NOFOLLOW, unlinkat in the folder's descriptor).
+constexpr std::time_t kStaleSeconds = 3600;
+
+std::size_t sweep_stale_temporaries(int dirfd, const std::string& dest_name)
+{
+    const int fd = ::openat(dirfd, ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return 0;
+    DIR* d = ::fdopendir(fd);
+    if (!d) {
+        ::close(fd);
+        return 0;
+    }
+    std::vector<std::string> stale;
+    const std::time_t now = std::time(nullptr);
+    while (const dirent* e = ::readdir(d)) {
+        const std::string name = e->d_name;
+        if (name.empty() || name[0] != '.' || !is_temp_name_of(name, dest_name)) continue;
+        struct stat st {};
+        if (::fstatat(dirfd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0) continue;
+        if (!S_ISREG(st.st_mode) || st.st_uid != ::geteuid() || st.st_nlink != 1) continue;
+        if (now - st.st_mtime < kStaleSeconds) continue;
+        stale.push_back(name);
+    }
+    ::closedir(d);
+    std::size_t removed = 0;
+    for (const std::string& name : stale) removed += ::unlinkat(dirfd, name.c_str(), 0) == 0;
+    return removed;
+}
+
 bool proc_fd_available()
 {
     static const bool ok = ::access("/proc/self/fd", X_OK) == 0;
@@ -224,6 +275,7 @@ AtomicFile::AtomicFile(const std::string& dest) : m_dest(dest)
             if (m_fd >= 0) {
                 m_temp_name = name;
                 m_slot = slot;
+                m_named_from_start = true;
             }
         }
         if (m_fd < 0 && (e != EEXIST || attempt > 100)) {
@@ -313,6 +365,9 @@ void AtomicFile::commit()
     m_slot = -1;
     m_temp_name.clear();
     m_committed = true;
+    // Only where this file system made us name the temporary: where O_TMPFILE works, a killed
+    // run leaves nothing, and a write does not pay for reading the folder.
+    if (m_named_from_start) m_swept = sweep_stale_temporaries(m_dirfd, m_dest_name);
     ::close(m_dirfd);
     m_dirfd = -1;
 }

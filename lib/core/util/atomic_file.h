@@ -23,8 +23,13 @@ public:
     const std::string& open_path() const { return m_open_path; }
     /// Writes all of `data` (throws Error on a short write: disk full, quota).
     void write(const char* data, std::size_t size);
-    /// Gives the temporary the destination's name with one atomic rename. Throws Error.
+    /// Gives the temporary the destination's name with one atomic rename, then — where the file
+    /// system has no O_TMPFILE, so that the temporary had a name all along — removes the stale
+    /// temporaries of the same destination an interrupted run left in the folder (this user's,
+    /// untouched for an hour). Throws Error.
     void commit();
+    /// How many stale temporaries commit() removed.
+    std::size_t swept() const { return m_swept; }
     /// Removes the temporary and throws Error "cannot write DEST: WHY".
     [[noreturn]] void fail(const std::string& why);
 
@@ -38,6 +43,8 @@ private:
     int m_dirfd = -1, m_fd = -1;
     int m_slot = -1;  // signal-cleanup slot of m_temp_name
     bool m_committed = false;
+    std::size_t m_swept = 0;
+    bool m_named_from_start = false;  // the fall-back without O_TMPFILE
 };
 
 }  // namespace facerelight::detail
