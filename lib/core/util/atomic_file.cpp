@@ -139,21 +139,29 @@ std::string temp_name_for(const std::string& dest_name)
     return "." + stem + tag + ext;
 }
 
-// True for a name temp_name_for(dest_name) can give: "." + the same (shortened) stem + ".tmp-"
-// + 12 characters of [a-z2-7] + the same extension.
-bool is_temp_name_of(const std::string& name, const std::string& dest_name)
-{
-    constexpr std::size_t kToken = 12;
-    const std::string model = temp_name_for(dest_name);  // same shape, another token
-    if (name.size() != model.size()) return false;
-    const std::size_t token = model.find(".tmp-", 1) + 5;
-    if (name.compare(0, token, model, 0, token) != 0) return false;
-    if (name.compare(token + kToken, std::string::npos, model, token + kToken) != 0) return false;
-    for (std::size_t i = token; i < token + kToken; ++i)
-        if (!((name[i] >= 'a' && name[i] <= 'z') || (name[i] >= '2' && name[i] <= '7')))
-            return false;
-    return true;
-}
+// The names temp_name_for(dest_name) gives: "." + the same (shortened) stem + ".tmp-", 12
+// characters of [a-z2-7], the same extension. Made once per sweep (temp_name_for draws a token).
+struct TempNameShape {
+    static constexpr std::size_t kToken = 12;
+    std::string head, tail;  // before and after the token
+    explicit TempNameShape(const std::string& dest_name)
+    {
+        const std::string model = temp_name_for(dest_name);
+        const std::size_t token = model.find(".tmp-", 1) + 5;
+        head = model.substr(0, token);
+        tail = model.substr(token + kToken);
+    }
+    bool matches(const std::string& name) const
+    {
+        if (name.size() != head.size() + kToken + tail.size()) return false;
+        if (name.compare(0, head.size(), head) != 0) return false;
+        if (name.compare(head.size() + kToken, std::string::npos, tail) != 0) return false;
+        for (std::size_t i = head.size(); i < head.size() + kToken; ++i)
+            if (!((name[i] >= 'a' && name[i] <= 'z') || (name[i] >= '2' && name[i] <= '7')))
+                return false;
+        return true;
+    }
+};
 
 // Removes the named temporaries of `dest_name` in the folder that an interrupted run left
 // (kill -9, a crash, power loss: only the fall-back without O_TMPFILE leaves any): regular files
@@ -171,11 +179,12 @@ std::size_t sweep_stale_temporaries(int dirfd, const std::string& dest_name)
         ::close(fd);
         return 0;
     }
+    const TempNameShape shape(dest_name);
     std::vector<std::string> stale;
     const std::time_t now = std::time(nullptr);
     while (const dirent* e = ::readdir(d)) {
         const std::string name = e->d_name;
-        if (name.empty() || name[0] != '.' || !is_temp_name_of(name, dest_name)) continue;
+        if (!shape.matches(name)) continue;
         struct stat st {};
         if (::fstatat(dirfd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0) continue;
         if (!S_ISREG(st.st_mode) || st.st_uid != ::geteuid() || st.st_nlink != 1) continue;

@@ -39,7 +39,7 @@ inline constexpr float kHalfMax = 65504.0f;
 
 /// The default pixel limit of read_image: 2^27 = 134,217,728 pixels (e.g. 16384 × 8192, 11585 ×
 /// 11585) — what the reference machine (24 GiB) can decompose: the whole-portrait decomposition
-/// peaks at about 76 bytes a pixel (docs/memory.md), 10 GiB at the limit.
+/// peaks at about 76 bytes a pixel (docs/memory.md), 9.5 GiB at the limit.
 inline constexpr std::int64_t kDefaultMaxPixels = std::int64_t(1) << 27;
 /// The default sample limit (pixels × channels) of read_image: 2^31 = 2,147,483,648 samples,
 /// 8 GiB as planar floats (e.g. 8 channels of 16384 × 16384, the 21 channels of a one-face AOV
